@@ -337,7 +337,9 @@ void MannequinBuilder::arm(synth::Side side) {
   const dvec3 shoulder = pos(p + "shoulder"), elbow = pos(p + "elbow"), wrist = pos(p + "wrist");
   const double s = std::abs(shoulder.x) / 0.18;
 
-  part(p + "shoulder", p + "shoulder", Material::Sleeve).sphere(shoulder, 0.052 * s, 12, 7);
+  // The shoulder cap is a sphere about the shoulder joint, which the arm's rotation leaves as it
+  // is: it rides on the clavicle (with the trunk in the renderer's static layer).
+  part(p + "shoulder", p + "clavicle", Material::Sleeve).sphere(shoulder, 0.052 * s, 20, 14);
   part(p + "upper_arm", p + "shoulder", Material::Sleeve)
       .capsule(shoulder, elbow, 0.047 * s, 0.040 * s, 14, 2);
   part(p + "forearm", p + "elbow", Material::Sleeve).capsule(elbow, wrist, 0.039 * s, 0.030 * s, 14, 2);
@@ -347,11 +349,11 @@ void MannequinBuilder::arm(synth::Side side) {
   const double palm_len = wrist.y - mid1.y;
   const double k = (palm_len / 0.45) / 0.18;
   const double z_front = pos(p + "index1").z - wrist.z, z_back = pos(p + "pinky1").z - wrist.z;
-  part(p + "wrist", p + "wrist", hand).sphere(wrist, 0.027 * k, 8, 5);
+  part(p + "wrist", p + "wrist", hand).sphere(wrist, 0.027 * k, 8, 4);
   part(p + "palm", p + "wrist", hand)
       .superellipsoid(wrist + dvec3(0, -0.5 * palm_len + 0.002, 0.5 * (z_front + z_back)),
                       {0.0155 * k, 0.5 * palm_len + 0.008 * k, 0.5 * (z_front - z_back) + 0.0105 * k},
-                      0.45, 12, 8);
+                      0.45, 10, 6);
   struct Finger {
     const char* name;
     double radius;

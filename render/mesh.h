@@ -79,9 +79,9 @@ struct Mannequin {
 // rest offsets: trunk heights, shoulder width, arm and finger lengths). Parts: "trousers" (on the
 // pelvis), "shirt" (one trunk skinned over pelvis, spine and chest), "neck", "head", "hair", and
 // on the +z face "r_/l_eye", "r_/l_pupil", "r_/l_brow", "nose" and "mouth"; per side ("r_",
-// "l_"): "shoulder" cap, "upper_arm", "forearm", "wrist", "palm", the phalanges named after their
-// joints ("r_thumb1".."r_pinky3": five fingers of three phalanges) and "wrist_marker". Throws
-// RenderError when a joint it needs is missing.
+// "l_"): "shoulder" cap (on the clavicle), "upper_arm", "forearm", "wrist", "palm", the
+// phalanges named after their joints ("r_thumb1".."r_pinky3": five fingers of three phalanges)
+// and "wrist_marker". Throws RenderError when a joint it needs is missing.
 Mannequin buildMannequin(const synth::Skeleton& skeleton);
 
 }  // namespace gesturelab::render

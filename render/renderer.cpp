@@ -1,11 +1,14 @@
 // BodyRenderer: OpenGL 3.3 core. One interleaved vertex buffer, uploaded once, holds every part
 // of the mannequin in rest-pose world coordinates, with two slots per vertex (which skinning
 // matrices; rigid parts use one twice) and a material (which palette entry). A frame uploads the
-// slots' matrices (one uniform array: one per joint plus the mouth) and draws the body in one
-// call, and in the flat test mode the wrist markers in a second call without depth test.
-// Rendering goes to a multisample FBO, restricted by the scissor to the mannequin's screen
-// rectangle, is blit-resolved into a single-sample FBO and read back with glReadPixels straight
-// into the caller's image. The projection is mirrored vertically (and the front-face winding
+// slots' matrices (one uniform array: one per joint plus the mouth) and draws the body, and in
+// the flat test mode the wrist markers without depth test.
+// Rendering goes to a multisample FBO, is blit-resolved into a single-sample FBO and read back
+// with glReadPixels straight into the caller's image. The trunk and head are drawn once into a
+// cached static layer (colour and depth) while they do not move; a frame then copies that layer
+// back under the screen rectangles of the arms and the mouth (this frame's and the last), draws
+// those parts over it and resolves only those rectangles. Index order is static parts, mouth and
+// arms, markers, so both ways draw the same triangles in the same order (the same pixels). The projection is mirrored vertically (and the front-face winding
 // with it) so that GL's bottom-up rows come back with row 0 at the image top, with no copy.
 #include "render/renderer.h"
 
@@ -200,7 +203,24 @@ GlName makeStorage(GLenum format, int samples, int width, int height) {
 
 struct Rect {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool empty() const { return x1 <= x0 || y1 <= y0; }
+  bool intersects(const Rect& o) const {
+    return !empty() && !o.empty() && x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1;
+  }
 };
+
+// The bounding rectangle of a and b (an empty one adds nothing).
+Rect unite(const Rect& a, const Rect& b) {
+  if (a.empty()) return b;
+  if (b.empty()) return a;
+  return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
+}
+
+// Which pass draws a part: the cached static layer (trunk, head), or every frame (see
+// RenderOptions::cache_static_layer). The mouth and each arm are bounded separately so that the
+// rectangles restored and resolved per frame stay small (an arm's hangs beside the trunk).
+enum class Layer : std::uint8_t { Static, Mouth, RightArm, LeftArm };
+constexpr std::array<Layer, 3> kMovingLayers = {Layer::Mouth, Layer::RightArm, Layer::LeftArm};
 
 // Positions are in rest-pose world coordinates; slot k's matrix maps them to posed world
 // coordinates (see skinMatrix).
@@ -244,21 +264,36 @@ struct BodyRenderer::Impl {
   GlName program, vao, vbo, ibo;
   GlName ms_fbo, ms_colour, ms_depth;   // multisample target (when samples > 1)
   GlName fbo, colour, depth;            // single-sample target: resolve / readback
+  GlName static_fbo, static_colour, static_depth;  // the cached static layer (work-target format)
 
   synth::Skeleton skeleton;
   RenderOptions options;
   Mannequin mannequin;
   int samples = 1;
-  GLsizei body_count = 0, marker_count = 0;  // indices: body first, then the wrist markers
+  // Indices: the static layer's parts, then the mouth's and the arms' (together: the body, in
+  // the mannequin's part order), then the wrist markers.
+  GLsizei static_count = 0, dynamic_count = 0, marker_count = 0;
   GLint u_model = -1;
   int slot_count = 0;  // joints + the mouth
   glm::dmat4 view_proj{1.0};
   struct PartBox {
     std::vector<std::size_t> slots;  // every slot its vertices reference
     glm::dvec3 lo, hi;               // bounding box, rest-pose world coordinates
+    Layer layer = Layer::Static;
   };
   std::vector<PartBox> part_boxes;
-  Rect last_rect;  // what the previous frame resolved into the single-sample target
+  std::vector<std::size_t> static_slots;  // the slots the static layer's parts reference
+
+  // What the single-sample target holds outside the rectangles drawn last: the background
+  // (after a direct frame: last_direct) or the resolved static layer (after a layered frame:
+  // last_mouth, last_limbs). Each frame restores and resolves at least the union of what it
+  // draws now and what the previous frame drew.
+  enum class Mode { None, Direct, Layered } last_mode = Mode::None;
+  Rect last_direct;
+  std::array<Rect, kMovingLayers.size()> last_moving;  // per kMovingLayers entry
+  bool layer_valid = false;                 // static_fbo holds the layer posed by layer_pose
+  std::vector<glm::mat4> layer_pose, previous_static_pose;  // per static slot
+  bool have_previous = false;
   std::vector<glm::dvec3> rest;  // rest-pose world position per joint
 
   // The pixel rectangle [x0, x1) x [y0, y1) (GL window coordinates, which with the mirrored
@@ -266,10 +301,12 @@ struct BodyRenderer::Impl {
   // part's posed bounding box, plus 2 px for antialiasing and rounding.
   // A linear blend of two slots' transforms stays within the convex hull of both transformed
   // boxes, and a projection (in front of the camera) keeps convex hulls.
-  Rect screenBounds() const {
+  // Only parts whose layer is in `layers` count; no part: an empty rectangle.
+  Rect screenBounds(std::initializer_list<Layer> layers) const {
     const int w = options.width, h = options.height;
     double x0 = w, y0 = h, x1 = 0, y1 = 0;
     for (const PartBox& b : part_boxes) {
+      if (std::find(layers.begin(), layers.end(), b.layer) == layers.end()) continue;
       for (const std::size_t slot : b.slots) {
         const glm::dmat4 m = view_proj * skin[slot];
         for (int c = 0; c < 8; ++c) {
@@ -286,6 +323,7 @@ struct BodyRenderer::Impl {
         }
       }
     }
+    if (x1 < x0) return {};
     Rect r;
     r.x0 = std::clamp(static_cast<int>(std::floor(x0)) - 2, 0, w);
     r.y0 = std::clamp(static_cast<int>(std::floor(y0)) - 2, 0, h);
@@ -389,8 +427,17 @@ BodyRenderer::BodyRenderer(const synth::Skeleton& skeleton, const RenderOptions&
   // Geometry, uploaded once: body parts first, wrist markers last.
   d.rest = synth::forwardKinematics(skeleton, synth::restPose(skeleton));
   std::vector<GpuVertex> vertices;
-  std::vector<std::uint32_t> body_idx, marker_idx;
+  std::vector<std::uint32_t> static_idx, dynamic_idx, marker_idx;
   const auto toSlot = [&](int joint) { return static_cast<std::uint8_t>(joint); };
+  // The arms: the shoulder joints and everything below them (parents come before children).
+  std::vector<Layer> layer_of(static_cast<std::size_t>(joints), Layer::Static);
+  for (int j = 0; j < joints; ++j) {
+    const synth::Joint& joint = skeleton.joints[static_cast<std::size_t>(j)];
+    Layer& l = layer_of[static_cast<std::size_t>(j)];
+    if (joint.name == "r_shoulder") l = Layer::RightArm;
+    else if (joint.name == "l_shoulder") l = Layer::LeftArm;
+    else if (joint.parent >= 0) l = layer_of[static_cast<std::size_t>(joint.parent)];
+  }
   for (const PartMesh& part : d.mannequin.parts) {
     if (part.positions.empty()) continue;
     const auto base = static_cast<std::uint32_t>(vertices.size());
@@ -425,9 +472,25 @@ BodyRenderer::BodyRenderer(const synth::Skeleton& skeleton, const RenderOptions&
       reference(v.slot_a);
       if (v.weight_b > 0) reference(v.slot_b);
     }
-    d.part_boxes.push_back(std::move(box));
-    auto& idx = part.attachment == Attachment::WristMarker ? marker_idx : body_idx;
+    if (part.attachment == Attachment::Mouth) {
+      box.layer = Layer::Mouth;
+    } else {
+      box.layer = Layer::Static;
+      for (const std::size_t slot : box.slots) {
+        if (layer_of[slot] != Layer::Static) box.layer = layer_of[slot];
+      }
+    }
+    if (box.layer == Layer::Static) {
+      for (const std::size_t slot : box.slots) {
+        if (std::find(d.static_slots.begin(), d.static_slots.end(), slot) == d.static_slots.end())
+          d.static_slots.push_back(slot);
+      }
+    }
+    auto& idx = part.attachment == Attachment::WristMarker ? marker_idx
+                : box.layer == Layer::Static               ? static_idx
+                                                           : dynamic_idx;
     for (std::uint32_t i : part.indices) idx.push_back(base + i);
+    d.part_boxes.push_back(std::move(box));
   }
   for (const PartMesh& part : d.mannequin.parts) {
     for (const SkinWeight& sw : part.skin) {
@@ -436,8 +499,11 @@ BodyRenderer::BodyRenderer(const synth::Skeleton& skeleton, const RenderOptions&
       }
     }
   }
-  d.body_count = static_cast<GLsizei>(body_idx.size());
+  d.static_count = static_cast<GLsizei>(static_idx.size());
+  d.dynamic_count = static_cast<GLsizei>(dynamic_idx.size());
   d.marker_count = static_cast<GLsizei>(marker_idx.size());
+  std::vector<std::uint32_t> body_idx = std::move(static_idx);
+  body_idx.insert(body_idx.end(), dynamic_idx.begin(), dynamic_idx.end());
   body_idx.insert(body_idx.end(), marker_idx.begin(), marker_idx.end());
 
   d.vao = makeVertexArray();
@@ -493,6 +559,12 @@ BodyRenderer::BodyRenderer(const synth::Skeleton& skeleton, const RenderOptions&
     d.depth = makeStorage(GL_DEPTH_COMPONENT24, 1, w, h);
     attach(d.fbo.get(), d.colour, d.depth);
   }
+  if (options.cache_static_layer) {
+    d.static_fbo = makeFramebuffer();
+    d.static_colour = makeStorage(GL_RGBA8, d.samples, w, h);
+    d.static_depth = makeStorage(GL_DEPTH_COMPONENT24, d.samples, w, h);
+    attach(d.static_fbo.get(), d.static_colour, d.static_depth);
+  }
 
   // Fixed state (the context is ours alone).
   glViewport(0, 0, w, h);
@@ -505,7 +577,7 @@ BodyRenderer::BodyRenderer(const synth::Skeleton& skeleton, const RenderOptions&
   glClearColor(bg[0] / 255.0f, bg[1] / 255.0f, bg[2] / 255.0f, 1.0f);
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
   glBindFramebuffer(GL_FRAMEBUFFER, d.fbo.get());
-  glClear(GL_COLOR_BUFFER_BIT);  // the background everywhere; last_rect is empty
+  glClear(GL_COLOR_BUFFER_BIT);  // the background everywhere (Mode::None)
   checkGl("BodyRenderer setup");
 
   d.pose = synth::restPose(d.skeleton);
@@ -550,45 +622,111 @@ void BodyRenderer::render(const synth::AnimationFrame& frame, double mouth_open,
                    glm::translate(glm::dmat4(1.0), -c);
   for (std::size_t k = 0; k < d.skin.size(); ++k) d.models[k] = glm::mat4(d.skin[k]);
 
-  // Only the mannequin's screen rectangle is cleared, drawn and resolved (on llvmpipe every
-  // multisample pixel cleared, drawn or resolved costs). Outside it the single-sample target
-  // holds the background already, except where the previous frame's rectangle reached: that
-  // is cleared first.
+  // Only screen rectangles that contain what moved are cleared or restored, drawn and resolved
+  // (on llvmpipe every multisample pixel cleared, drawn or resolved costs).
   const int w = d.options.width, h = d.options.height;
-  const Rect r = d.screenBounds();
-  glEnable(GL_SCISSOR_TEST);
-  if (d.samples > 1) {
-    const Rect& last = d.last_rect;
-    if (last.x0 < r.x0 || last.y0 < r.y0 || last.x1 > r.x1 || last.y1 > r.y1) {
-      glBindFramebuffer(GL_FRAMEBUFFER, d.fbo.get());
-      glScissor(last.x0, last.y0, last.x1 - last.x0, last.y1 - last.y0);
-      glClear(GL_COLOR_BUFFER_BIT);
-    }
-    d.last_rect = r;
-    glBindFramebuffer(GL_FRAMEBUFFER, d.ms_fbo.get());
-  } else {
-    glBindFramebuffer(GL_FRAMEBUFFER, d.fbo.get());
-  }
-  glScissor(r.x0, r.y0, r.x1 - r.x0, r.y1 - r.y0);
+  const Rect full{0, 0, w, h};
+  const GLuint work = d.samples > 1 ? d.ms_fbo.get() : d.fbo.get();
+  // Copies (restore, resolve) are blits without the scissor: then same-format blits are plain
+  // copies in Mesa.
+  const auto blit = [&](GLuint from, GLuint to, const Rect& r, GLbitfield what) {
+    if (r.empty()) return;
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, from);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
+    glBlitFramebuffer(r.x0, r.y0, r.x1, r.y1, r.x0, r.y0, r.x1, r.y1, what, GL_NEAREST);
+  };
+  const auto draw = [&](GLsizei first, GLsizei count) {
+    if (count <= 0) return;
+    glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT,
+                   reinterpret_cast<const void*>(static_cast<std::size_t>(first) * sizeof(std::uint32_t)));
+  };
+  const auto drawMarkers = [&] {
+    if (!d.options.flat_colour || d.marker_count == 0) return;
+    glDisable(GL_DEPTH_TEST);
+    draw(d.static_count + d.dynamic_count, d.marker_count);
+    glEnable(GL_DEPTH_TEST);
+  };
   glUseProgram(d.program.get());
   glBindVertexArray(d.vao.get());
   glUniformMatrix4fv(d.u_model, d.slot_count, GL_FALSE, glm::value_ptr(d.models[0]));
   glEnable(GL_DEPTH_TEST);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glDrawElements(GL_TRIANGLES, d.body_count, GL_UNSIGNED_INT, nullptr);
-  if (d.options.flat_colour && d.marker_count > 0) {
-    glDisable(GL_DEPTH_TEST);
-    glDrawElements(GL_TRIANGLES, d.marker_count, GL_UNSIGNED_INT,
-                   reinterpret_cast<const void*>(static_cast<std::size_t>(d.body_count) *
-                                                 sizeof(std::uint32_t)));
+
+  // The static layer is used while its pose equals the one it was drawn in; it is redrawn when
+  // the pose has changed and then stayed for a frame (the first frame counts as staying), and
+  // every part is drawn directly while it keeps changing.
+  std::vector<glm::mat4> static_pose;
+  static_pose.reserve(d.static_slots.size());
+  for (const std::size_t slot : d.static_slots) static_pose.push_back(d.models[slot]);
+  bool layered = false, rebuilt = false;
+  if (d.options.cache_static_layer) {
+    if (d.layer_valid && static_pose == d.layer_pose) {
+      layered = true;
+    } else if (!d.have_previous || static_pose == d.previous_static_pose) {
+      glDisable(GL_SCISSOR_TEST);
+      glBindFramebuffer(GL_FRAMEBUFFER, d.static_fbo.get());
+      glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+      draw(0, d.static_count);
+      d.layer_pose = static_pose;
+      d.layer_valid = layered = rebuilt = true;
+    }
   }
-  if (d.samples > 1) {
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, d.ms_fbo.get());
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, d.fbo.get());
-    glBlitFramebuffer(r.x0, r.y0, r.x1, r.y1, r.x0, r.y0, r.x1, r.y1, GL_COLOR_BUFFER_BIT,
-                      GL_NEAREST);
+  d.previous_static_pose = std::move(static_pose);
+  d.have_previous = true;
+
+  if (layered) {
+    // Restore the layer (colour and depth) under the mouth's and each arm's rectangle, now and
+    // last frame's, overlapping ones merged; after any other frame, everywhere.
+    std::array<Rect, kMovingLayers.size()> moving{}, regions{};
+    std::size_t n = 0;
+    for (std::size_t g = 0; g < kMovingLayers.size(); ++g) {
+      moving[g] = d.screenBounds({kMovingLayers[g]});
+      regions[n] = unite(moving[g], d.last_moving[g]);
+      if (!regions[n].empty()) ++n;
+    }
+    if (rebuilt || d.last_mode != Impl::Mode::Layered) {
+      regions[0] = full;
+      n = 1;
+    }
+    for (bool merged = true; merged;) {
+      merged = false;
+      for (std::size_t i = 0; i < n && !merged; ++i) {
+        for (std::size_t j = i + 1; j < n && !merged; ++j) {
+          if (!regions[i].intersects(regions[j])) continue;
+          regions[i] = unite(regions[i], regions[j]);
+          regions[j] = regions[--n];
+          merged = true;
+        }
+      }
+    }
+    glDisable(GL_SCISSOR_TEST);
+    for (std::size_t i = 0; i < n; ++i) {
+      blit(d.static_fbo.get(), work, regions[i], GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, work);
+    draw(d.static_count, d.dynamic_count);
+    drawMarkers();
+    if (work != d.fbo.get()) {
+      for (std::size_t i = 0; i < n; ++i) blit(work, d.fbo.get(), regions[i], GL_COLOR_BUFFER_BIT);
+    }
+    d.last_moving = moving;
+    d.last_mode = Impl::Mode::Layered;
+  } else {
+    // Clear and draw everything inside the body's rectangle, now and last frame's; after a
+    // layered frame, everywhere (the target holds the layer, not the background).
+    const Rect body =
+        d.screenBounds({Layer::Static, Layer::Mouth, Layer::RightArm, Layer::LeftArm});
+    const Rect r = d.last_mode == Impl::Mode::Layered ? full : unite(body, d.last_direct);
+    glBindFramebuffer(GL_FRAMEBUFFER, work);
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(r.x0, r.y0, r.x1 - r.x0, r.y1 - r.y0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    draw(0, d.static_count + d.dynamic_count);
+    drawMarkers();
+    glDisable(GL_SCISSOR_TEST);
+    if (work != d.fbo.get()) blit(work, d.fbo.get(), r, GL_COLOR_BUFFER_BIT);
+    d.last_direct = body;
+    d.last_mode = Impl::Mode::Direct;
   }
-  glDisable(GL_SCISSOR_TEST);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, d.fbo.get());
   glReadBuffer(GL_COLOR_ATTACHMENT0);
   out.width = w;

@@ -47,6 +47,11 @@ struct RenderOptions {
   // everything, so tests can find the hands and wrists by colour. Interior pixels have exactly
   // these colours; with samples > 1 silhouette edges are blends.
   bool flat_colour = false;
+  // The trunk and head (every part not on an arm, the mouth excepted) are drawn once into a
+  // cached layer while their joints do not move, and each frame restores that layer under the
+  // moving parts' screen rectangles and draws only the arms, hands and mouth over it. The pixels
+  // are the same as drawing every part every frame (false: what the tests compare against).
+  bool cache_static_layer = true;
 };
 
 using Rgb = std::array<std::uint8_t, 3>;

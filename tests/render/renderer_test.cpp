@@ -189,7 +189,7 @@ TEST(MannequinTest, HasEveryRequiredPartOnItsJoint) {
     expectPart(p + "palm", p + "wrist");
     expectPart(p + "upper_arm", p + "shoulder");
     expectPart(p + "forearm", p + "elbow");
-    expectPart(p + "shoulder", p + "shoulder");
+    expectPart(p + "shoulder", p + "clavicle");  // a sphere about the shoulder joint
     expectPart(p + "eye", "head");
     expectPart(p + "pupil", "head");
     expectPart(p + "wrist_marker", p + "wrist");
@@ -414,7 +414,11 @@ TEST_F(RendererTest, MouthOpeningChangesOnlyTheFace) {
 TEST_F(RendererTest, SameFrameGivesIdenticalPixels) {
   const Animation& a = animation("spc+1");
   const std::size_t k = firstStrokeEndFrame(a);
-  for (BodyRenderer* r : {flat_.get(), lit_.get()}) {
+  RenderOptions single = flatOptions();
+  single.samples = 1;
+  single.cache_static_layer = false;
+  BodyRenderer single_direct(a.skeleton, single);
+  for (BodyRenderer* r : {flat_.get(), lit_.get(), &single_direct}) {
     Image first, other, again;
     r->render(a.frames[k], 0.4, first);
     // A wider pose and another mouth in between: nothing of it may remain.
@@ -423,6 +427,47 @@ TEST_F(RendererTest, SameFrameGivesIdenticalPixels) {
     EXPECT_GT(countDifferentPixels(first, other), 100);
     EXPECT_EQ(countDifferentPixels(first, again), 0);
     EXPECT_EQ(first.rgba, again.rgba);
+  }
+}
+
+// Drawing every part every frame and the cached static layer give the same pixels, over a
+// whole animation whose trunk keeps still, then turns for some frames (every part drawn), stops
+// in a new pose (the layer redrawn) and turns back; a single-sampled target too (no resolve),
+// and after frames that reached further out (nothing of them may remain).
+TEST(RendererLayerTest, CachedStaticLayerGivesTheSamePixelsAsDrawingEveryPart) {
+  const Animation& a = animation("neutral");
+  std::vector<AnimationFrame> frames = a.frames;
+  const auto spine = static_cast<std::size_t>(a.skeleton.find("spine"));
+  const auto head = static_cast<std::size_t>(a.skeleton.find("head"));
+  ASSERT_GT(frames.size(), 60u);
+  for (std::size_t k = 12; k < 40; ++k) {
+    const double turn = k < 24 ? 0.01 * static_cast<double>(k - 11) : k < 32 ? 0.12 : 0.12 - 0.015 * static_cast<double>(k - 31);
+    frames[k].euler[spine].y += turn;
+    frames[k].euler[head].x -= 0.5 * turn;
+  }
+  frames.insert(frames.begin() + 45, armsSpreadFrame(a.skeleton));
+  for (const int samples : {4, 1}) {
+    for (const bool flat : {false, true}) {
+      SCOPED_TRACE(testing::Message() << "samples " << samples << (flat ? ", flat" : ", lit"));
+      RenderOptions direct_options = flat ? flatOptions() : RenderOptions{};
+      direct_options.samples = samples;
+      direct_options.cache_static_layer = false;
+      RenderOptions cached_options = direct_options;
+      cached_options.cache_static_layer = true;
+      BodyRenderer direct(a.skeleton, direct_options), cached(a.skeleton, cached_options);
+      Image expected, got;
+      int mismatched = 0;
+      for (std::size_t k = 0; k < frames.size(); ++k) {
+        const double mouth = 0.5 + 0.5 * std::sin(0.7 * static_cast<double>(k));
+        direct.render(frames[k], mouth, expected);
+        cached.render(frames[k], mouth, got);
+        if (got.rgba != expected.rgba) {
+          ADD_FAILURE() << "frame " << k << ": " << countDifferentPixels(expected, got)
+                        << " pixels differ";
+          if (++mismatched == 3) return;
+        }
+      }
+    }
   }
 }
 
