@@ -11,6 +11,7 @@ add_library(gesturelab_render
   renderer.cpp
   image.cpp
   encoder.cpp
+  yuv.cpp
   composite.cpp
   clip.cpp
   stills.cpp

@@ -273,16 +273,6 @@ void streamFrames(const StreamSpec& spec, const ClipOptions& options,
     if (audio.size() > max_samples) audio.resize(max_samples);
   }
 
-  // Open the output before any rendering: a bad path fails at once.
-  std::unique_ptr<Mp4Writer> mp4;
-  std::unique_ptr<RawWriter> raw;
-  if (!options.raw_path.empty()) {
-    raw = std::make_unique<RawWriter>(options.raw_path, spec.width, spec.height);
-  } else {
-    mp4 = std::make_unique<Mp4Writer>(out_path, encode, !audio.empty());
-    if (!audio.empty()) mp4->writeAudio(audio, spec.audio_rate);
-  }
-
   FrameQueue queue(kFrameQueueCapacity);
   std::exception_ptr render_error;
   Image still;
@@ -311,6 +301,17 @@ void streamFrames(const StreamSpec& spec, const ClipOptions& options,
     }
   });
   ThreadJoiner joiner(queue, render_thread);
+
+  // The output is opened (and the whole speech AAC-encoded) while the render thread sets up its
+  // context and renders the first frames; a bad path still fails before any frame is encoded.
+  std::unique_ptr<Mp4Writer> mp4;
+  std::unique_ptr<RawWriter> raw;
+  if (!options.raw_path.empty()) {
+    raw = std::make_unique<RawWriter>(options.raw_path, spec.width, spec.height);
+  } else {
+    mp4 = std::make_unique<Mp4Writer>(out_path, encode, !audio.empty());
+    if (!audio.empty()) mp4->writeAudio(audio, spec.audio_rate);
+  }
 
   std::size_t written = 0;
   while (std::optional<Image> img = queue.pop()) {

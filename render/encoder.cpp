@@ -1,6 +1,5 @@
 // MP4 writer on libavformat/libavcodec, following FFmpeg's doc/examples/mux.c and
-// encode_video.c: one struct per output stream (codec context, frame, packet, scaler or
-// resampler), the send-frame / receive-packet loop that stops on EAGAIN / EOF, a null frame to
+// encode_video.c: one struct per output stream (codec context, frame, packet, resampler), the send-frame / receive-packet loop that stops on EAGAIN / EOF, a null frame to
 // flush, timestamps rescaled from the codec to the stream time base, AVFMT_GLOBALHEADER
 // honoured, the trailer written before the file is closed. Unlike the examples, errors become
 // RenderError with av_strerror's text, and every C handle has an RAII deleter.
@@ -16,6 +15,8 @@
 #include <mutex>
 #include <system_error>
 
+#include "render/yuv.h"
+
 extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
@@ -23,7 +24,6 @@ extern "C" {
 #include <libavutil/error.h>
 #include <libavutil/opt.h>
 #include <libswresample/swresample.h>
-#include <libswscale/swscale.h>
 }
 
 namespace gesturelab::render {
@@ -42,9 +42,6 @@ struct FrameDeleter {
 struct PacketDeleter {
   void operator()(AVPacket* p) const { av_packet_free(&p); }
 };
-struct SwsDeleter {
-  void operator()(SwsContext* s) const { sws_freeContext(s); }
-};
 struct SwrDeleter {
   void operator()(SwrContext* s) const { swr_free(&s); }
 };
@@ -59,7 +56,6 @@ struct FormatContextDeleter {
 using CodecContextPtr = std::unique_ptr<AVCodecContext, CodecContextDeleter>;
 using FramePtr = std::unique_ptr<AVFrame, FrameDeleter>;
 using PacketPtr = std::unique_ptr<AVPacket, PacketDeleter>;
-using SwsPtr = std::unique_ptr<SwsContext, SwsDeleter>;
 using SwrPtr = std::unique_ptr<SwrContext, SwrDeleter>;
 using FormatContextPtr = std::unique_ptr<AVFormatContext, FormatContextDeleter>;
 
@@ -178,14 +174,13 @@ std::string partialPath(const std::string& path) {
 
 namespace {
 
-// The video stream: x264 context, the yuv420p frame it reads, the RGBA -> yuv420p scaler and
-// the packet it writes into.
+// The video stream: x264 context, the yuv420p frame it reads (filled by rgbaToYuv420) and the
+// packet it writes into.
 struct VideoOutput {
   AVStream* stream = nullptr;  // owned by the format context
   CodecContextPtr codec;
   FramePtr frame;
   PacketPtr packet;
-  SwsPtr scaler;
   std::int64_t next_pts = 0;  // in 1/fps
 };
 
@@ -241,12 +236,13 @@ void Mp4Writer::Impl::openVideo() {
   c->time_base = AVRational{1, options.fps};  // frame k has pts k: exact constant frame rate
   c->framerate = AVRational{options.fps, 1};
   c->sample_aspect_ratio = AVRational{1, 1};
-  // BT.601 limited range: what swscale's default RGB -> YUV matrix produces; tagged so that
-  // players do not guess.
+  // BT.601 limited range, chroma at the 2x2 block centres: what rgbaToYuv420 produces; tagged
+  // so that players do not guess.
   c->color_range = AVCOL_RANGE_MPEG;
   c->colorspace = AVCOL_SPC_SMPTE170M;
   c->color_primaries = AVCOL_PRI_SMPTE170M;
   c->color_trc = AVCOL_TRC_SMPTE170M;
+  c->chroma_sample_location = AVCHROMA_LOC_CENTER;
   // 0 = x264's automatic thread count (1.5 x cores frame threads + lookahead), as the ffmpeg
   // command line does: on the 2-core machine, 3 frame threads.
   c->thread_count = 0;
@@ -266,9 +262,6 @@ void Mp4Writer::Impl::openVideo() {
   video.frame->height = c->height;
   check(av_frame_get_buffer(video.frame.get(), 0), where() + ": allocating the video frame");
   video.packet = allocPacket();
-  video.scaler.reset(sws_getContext(c->width, c->height, AV_PIX_FMT_RGBA, c->width, c->height,
-                                    AV_PIX_FMT_YUV420P, SWS_BICUBIC, nullptr, nullptr, nullptr));
-  if (!video.scaler) throw RenderError(where() + ": cannot create the RGBA -> yuv420p converter");
 }
 
 void Mp4Writer::Impl::openAudio() {
@@ -285,6 +278,9 @@ void Mp4Writer::Impl::openAudio() {
   c->bit_rate = 96000;  // mono speech
   c->time_base = AVRational{1, options.audio_rate};
   if ((format->oformat->flags & AVFMT_GLOBALHEADER) != 0) c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+  // The "fast" coder (not the default two-loop search) encodes the speech in a third of the
+  // time, 10 s in ~40 ms instead of ~140 ms on the 2-core machine: a fixed cost of every clip.
+  check(av_opt_set(c->priv_data, "aac_coder", "fast", 0), where() + ": AAC coder");
   check(avcodec_open2(c, codec, nullptr), where() + ": opening the AAC encoder");
   check(avcodec_parameters_from_context(audio.stream->codecpar, c), where() + ": audio parameters");
   audio.stream->time_base = c->time_base;
@@ -378,9 +374,8 @@ void Mp4Writer::writeVideoFrame(const Image& rgba) {
   AVFrame* f = m.video.frame.get();
   // The encoder may still reference the previous frame's buffers.
   check(av_frame_make_writable(f), m.where() + ": making the video frame writable");
-  const std::uint8_t* src[1] = {rgba.rgba.data()};
-  const int src_stride[1] = {rgba.width * 4};
-  sws_scale(m.video.scaler.get(), src, src_stride, 0, rgba.height, f->data, f->linesize);
+  rgbaToYuv420(rgba, {f->data[0], f->linesize[0], f->data[1], f->linesize[1], f->data[2],
+                      f->linesize[2]});
   f->pts = m.video.next_pts++;
   m.encodeVideo(f);
 }

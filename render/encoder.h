@@ -1,6 +1,6 @@
 // MP4 writer: H.264 (libx264, yuv420p) video and AAC speech audio, index at the front
 // ("faststart") so that browsers can stream the file. Built on libavformat/libavcodec,
-// libswscale (RGBA -> yuv420p) and libswresample (speech rate -> audio_rate).
+// render/yuv.h (RGBA -> yuv420p) and libswresample (speech rate -> audio_rate).
 #pragma once
 
 #include <cstdint>

@@ -28,6 +28,7 @@ add_executable(render_tests
   render/encoder_test.cpp
   render/composite_test.cpp
   render/clip_test.cpp
+  render/yuv_test.cpp
 )
 target_link_libraries(render_tests PRIVATE gesturelab::render GTest::gtest_main gesturelab::options)
 target_compile_definitions(render_tests PRIVATE GESTURELAB_SOURCE_DATA="${GESTURELAB_SOURCE_DATA}")
@@ -48,7 +49,8 @@ set_tests_properties(bvh_three PROPERTIES LABELS outside)
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
-  add_executable(gesturelab_bench bench/synth_bench.cpp)
-  target_link_libraries(gesturelab_bench PRIVATE gesturelab::synth benchmark::benchmark gesturelab::options)
+  add_executable(gesturelab_bench bench/synth_bench.cpp bench/render_bench.cpp)
+  target_link_libraries(gesturelab_bench PRIVATE gesturelab::synth gesturelab::render
+                        benchmark::benchmark gesturelab::options)
   set_target_properties(gesturelab_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 endif()
