@@ -54,9 +54,8 @@ void checkOutputPath(const std::string& path, const std::vector<std::string>& al
 }
 
 synth::Animation runSynthesis(const std::string& utterance, const cli::ExpressivityOptions& eo,
-                              const std::string& lexicon_dir, int fps, std::uint64_t seed,
-                              bool audio) {
-  const synth::AgentProfile agent = eo.loadAgent();
+                              const synth::AgentProfile& agent, const std::string& lexicon_dir,
+                              int fps, std::uint64_t seed, bool audio) {
   const synth::Expressivity expr = eo.resolve(agent);
   const synth::Lexicon lexicon =
       synth::Lexicon::load(lexicon_dir.empty() ? synth::defaultLexiconDir() : lexicon_dir);
@@ -64,6 +63,12 @@ synth::Animation runSynthesis(const std::string& utterance, const cli::Expressiv
   so.fps = fps;
   so.seed = seed;
   return synth::synthesizeFile(utterance, lexicon, agent, expr, audio, so);
+}
+
+synth::Animation runSynthesis(const std::string& utterance, const cli::ExpressivityOptions& eo,
+                              const std::string& lexicon_dir, int fps, std::uint64_t seed,
+                              bool audio) {
+  return runSynthesis(utterance, eo, eo.loadAgent(), lexicon_dir, fps, seed, audio);
 }
 
 void printFeatures(const std::vector<std::pair<std::string, const synth::Animation*>>& anims,
@@ -146,8 +151,12 @@ int runRender(const RenderCommand& rc) {
   if (!rc.out.empty()) checkOutputPath(rc.out, {".mp4"});
   if (!rc.still.empty()) checkOutputPath(rc.still, {".png"});
   if (!rc.contact_sheet.empty()) checkOutputPath(rc.contact_sheet, {".png"});
-  const synth::Animation anim = runSynthesis(rc.utterance, rc.expr, rc.lexicon, rc.fps, rc.seed, true);
-  renderClip(anim, options, rc.out);
+  // The renderer is set up (on a thread of its own) while flite and the planners run.
+  const synth::AgentProfile agent = rc.expr.loadAgent();
+  const synth::Animation anim = renderClip(
+      synth::Skeleton::build(agent.body),
+      [&] { return runSynthesis(rc.utterance, rc.expr, agent, rc.lexicon, rc.fps, rc.seed, true); },
+      options, rc.out);
   if (!rc.contact_sheet.empty()) {
     render::RenderOptions ro = options.render;
     ro.width = options.encode.width;

@@ -1,6 +1,6 @@
 // Clips and the render -> encode pipeline: a render thread fills frames, the calling thread
 // encodes them; they meet in a bounded queue whose buffers are recycled, so memory stays at
-// kFrameQueueCapacity frames however long the clip is.
+// frameQueueCapacity() frames however long the clip is.
 #include "render/clip.h"
 
 #include <algorithm>
@@ -9,6 +9,7 @@
 #include <deque>
 #include <exception>
 #include <filesystem>
+#include <future>
 #include <mutex>
 #include <numbers>
 #include <optional>
@@ -122,16 +123,21 @@ void checkParentDirectory(const std::string& path, const std::string& what) {
 // The body renderer with the mouth envelope of the animation's speech.
 class BodyFrameRenderer : public FrameRenderer {
  public:
-  BodyFrameRenderer(const synth::Animation& anim, const RenderOptions& render)
-      : anim_(anim), renderer_(anim.skeleton, render), mouth_(anim.speech) {}
+  // `renderer`: one made for anim.skeleton at `render`'s options, or null to make it here.
+  BodyFrameRenderer(const synth::Animation& anim, const RenderOptions& render,
+                    std::unique_ptr<BodyRenderer> renderer = nullptr)
+      : anim_(anim),
+        renderer_(renderer ? std::move(renderer)
+                           : std::make_unique<BodyRenderer>(anim.skeleton, render)),
+        mouth_(anim.speech) {}
   void render(std::size_t k, Image& out) override {
     const synth::AnimationFrame& f = anim_.frames.at(k);
-    renderer_.render(f, mouth_.at(f.t), out);
+    renderer_->render(f, mouth_.at(f.t), out);
   }
 
  private:
   const synth::Animation& anim_;
-  BodyRenderer renderer_;
+  std::unique_ptr<BodyRenderer> renderer_;
   MouthEnvelope mouth_;
 };
 
@@ -251,7 +257,22 @@ std::unique_ptr<FrameRenderer> makeBodyFrameRenderer(const synth::Animation& ani
   return std::make_unique<BodyFrameRenderer>(animation, render);
 }
 
+bool sameSkeleton(const synth::Skeleton& a, const synth::Skeleton& b) {
+  if (a.joints.size() != b.joints.size()) return false;
+  for (std::size_t j = 0; j < a.joints.size(); ++j) {
+    const synth::Joint &x = a.joints[j], &y = b.joints[j];
+    if (x.name != y.name || x.parent != y.parent || x.offset != y.offset || x.end_site != y.end_site)
+      return false;
+  }
+  return true;
+}
+
 // --- pipeline -------------------------------------------------------------------------------
+
+std::size_t frameQueueCapacity(int width, int height) {
+  const double frame_bytes = 4.0 * std::max(width, 1) * std::max(height, 1);
+  return static_cast<std::size_t>(std::clamp(32.0 * 1024 * 1024 / frame_bytes, 8.0, 24.0));
+}
 
 void streamFrames(const StreamSpec& spec, const ClipOptions& options,
                   const std::function<std::unique_ptr<FrameProducer>()>& make_producer,
@@ -273,7 +294,7 @@ void streamFrames(const StreamSpec& spec, const ClipOptions& options,
     if (audio.size() > max_samples) audio.resize(max_samples);
   }
 
-  FrameQueue queue(kFrameQueueCapacity);
+  FrameQueue queue(frameQueueCapacity(spec.width, spec.height));
   std::exception_ptr render_error;
   Image still;
   const bool want_still = !options.still_path.empty();
@@ -372,6 +393,49 @@ void renderClip(const synth::Animation& anim, const ClipOptions& options,
         return std::make_unique<ClipProducer>(factory(anim, render));
       },
       out_path);
+}
+
+synth::Animation renderClip(const synth::Skeleton& skeleton,
+                            const std::function<synth::Animation()>& make_animation,
+                            const ClipOptions& options, const std::string& out_path) {
+  if (options.frame_renderer) {
+    synth::Animation anim = make_animation();
+    renderClip(anim, options, out_path);
+    return anim;
+  }
+  validate(options.encode);
+  RenderOptions render = options.render;
+  render.width = options.encode.width;
+  render.height = options.encode.height;
+  // The renderer is made and its first frame drawn on this helper thread, then its context is
+  // released for the render thread.
+  std::future<std::unique_ptr<BodyRenderer>> preparing = std::async(std::launch::async, [&] {
+    auto renderer = std::make_unique<BodyRenderer>(skeleton, render);
+    synth::AnimationFrame rest;  // the rest pose: identity rotations (synth/skeleton.h)
+    rest.root = synth::restPose(skeleton).root;
+    rest.euler.assign(skeleton.joints.size(), glm::dvec3(0.0));
+    Image scratch;
+    renderer->render(rest, 0.0, scratch);
+    renderer->releaseContext();
+    return renderer;
+  });
+  synth::Animation anim;
+  try {
+    anim = make_animation();
+  } catch (...) {
+    preparing.wait();  // its own error, if any, is dropped: this one came first
+    throw;
+  }
+  std::unique_ptr<BodyRenderer> prepared = preparing.get();
+  if (!sameSkeleton(skeleton, anim.skeleton)) prepared.reset();
+  // A factory is copyable; the renderer goes to the first (only) call, on the render thread.
+  auto slot = std::make_shared<std::unique_ptr<BodyRenderer>>(std::move(prepared));
+  ClipOptions with_renderer = options;
+  with_renderer.frame_renderer = [slot](const synth::Animation& a, const RenderOptions& r) {
+    return std::unique_ptr<FrameRenderer>(std::make_unique<BodyFrameRenderer>(a, r, std::move(*slot)));
+  };
+  renderClip(anim, with_renderer, out_path);
+  return anim;
 }
 
 }  // namespace gesturelab::render

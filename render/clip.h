@@ -1,5 +1,5 @@
 // One animation -> one MP4 clip (or raw RGBA frames), streamed: a render thread renders frames
-// into a bounded queue and the calling thread encodes them, so at most kFrameQueueCapacity
+// into a bounded queue and the calling thread encodes them, so at most frameQueueCapacity()
 // frames exist at a time, whatever the clip's length.
 #pragma once
 
@@ -74,6 +74,16 @@ class MouthEnvelope {
 void renderClip(const synth::Animation& anim, const ClipOptions& options,
                 const std::string& out_path);
 
+// renderClip() of an animation still to be made (by synthesis with flite, say), returned when
+// the clip is written: the body renderer for `skeleton` is set up on a thread of its own — GL
+// context, buffers, and the shaders, which llvmpipe compiles at a first frame — while
+// make_animation() runs on the calling thread. An animation on another skeleton gets a renderer
+// of its own, and with options.frame_renderer set nothing is prepared. make_animation()'s
+// exceptions come out as they are (nothing written), before any of the renderer's.
+synth::Animation renderClip(const synth::Skeleton& skeleton,
+                            const std::function<synth::Animation()>& make_animation,
+                            const ClipOptions& options, const std::string& out_path);
+
 // The frame nearest time t (seconds) of `anim`, clamped to its frames; 0 when it has none.
 std::size_t frameIndexAt(const synth::Animation& anim, double t);
 
@@ -83,7 +93,10 @@ std::size_t stillFrameIndex(const synth::Animation& anim);
 
 // --- the streaming pipeline shared by clips and composites ---------------------------------
 
-inline constexpr std::size_t kFrameQueueCapacity = 8;  // frames in flight, at most
+// Frames in flight at most for frames of width x height: about 32 MB of them, 8 to 24 (at
+// 640x480, 24: about a second of video, so the render thread keeps going while the writer opens
+// and encodes the speech).
+std::size_t frameQueueCapacity(int width, int height);
 
 // Produces the output frames in order, on the render thread (made there, destroyed there).
 class FrameProducer {

@@ -65,6 +65,10 @@ class OsMesaContext final : public GlContext {
     }
   }
 
+  void release() override {
+    if (OSMesaGetCurrentContext() == ctx_.get()) OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
+  }
+
   std::string description() const override { return description_; }
 
  private:

@@ -1,6 +1,6 @@
 // An OpenGL context behind a small interface, so that backends (OSMesa now, EGL later) can be
-// swapped without touching the renderer. A context is bound to the thread that makes it current:
-// create, use and destroy it on one thread.
+// swapped without touching the renderer. A context is current on one thread at a time: use it
+// from one thread, or release() it there before another thread makes it current.
 #pragma once
 
 #include <memory>
@@ -14,6 +14,8 @@ class GlContext {
   // Makes this context current on the calling thread (a no-op when it already is). Throws
   // RenderError when the backend refuses.
   virtual void makeCurrent() = 0;
+  // Unbinds this context from the calling thread if it is current there (else a no-op).
+  virtual void release() = 0;
   // Backend, GL renderer and version, e.g. "OSMesa 22.3.6: llvmpipe (LLVM 15.0.6, 256 bits),
   // OpenGL 4.5 (Core Profile) Mesa 22.3.6".
   virtual std::string description() const = 0;

@@ -742,6 +742,8 @@ glm::dvec2 BodyRenderer::project(const glm::dvec3& world) const {
   return {(x + 1.0) * 0.5 * impl_->options.width, (1.0 - y) * 0.5 * impl_->options.height};
 }
 
+void BodyRenderer::releaseContext() { impl_->context->release(); }
+
 const RenderOptions& BodyRenderer::options() const { return impl_->options; }
 const Mannequin& BodyRenderer::mannequin() const { return impl_->mannequin; }
 std::string BodyRenderer::glDescription() const { return impl_->context->description(); }

@@ -61,9 +61,10 @@ inline constexpr Rgb kFlatBackground = {128, 128, 128};
 // Lit mode background: neutral mid grey.
 inline constexpr Rgb kLitBackground = {128, 128, 128};
 
-// Creates and owns its GL context; all GL state lives inside the object (no globals). Create,
-// use and destroy a BodyRenderer on ONE thread (an OSMesa context is current per thread);
-// separate renderers on separate threads are independent. Static geometry is uploaded once at
+// Creates and owns its GL context; all GL state lives inside the object (no globals). Use a
+// BodyRenderer from one thread at a time (its context is current on the thread that created or
+// last used it): to hand it to another thread, call releaseContext() on the first. Separate
+// renderers on separate threads are independent. Static geometry is uploaded once at
 // construction; a frame uploads only the joints' model matrices.
 class BodyRenderer {
  public:
@@ -86,6 +87,10 @@ class BodyRenderer {
   // Pixel coordinates of a world point (metres): x right, y down, origin at the image's top-left
   // corner, pixel (i, j) covering [i, i+1) x [j, j+1) so that its centre is (i + 0.5, j + 0.5).
   glm::dvec2 project(const glm::dvec3& world) const;
+
+  // Unbinds the GL context from the calling thread, so that another thread may render next
+  // (render() makes it current again wherever it is called; so does the destructor).
+  void releaseContext();
 
   const RenderOptions& options() const;
   const Mannequin& mannequin() const;      // the geometry as built (triangle count etc.)

@@ -7,6 +7,8 @@
 
 #include <atomic>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <set>
 #include <string>
 #include <thread>
@@ -81,7 +83,7 @@ TEST(ClipTest, RawOutputHasEveryFrameAndNoMp4) {
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"frames.rgba"});
 }
 
-// The producer never sees more than kFrameQueueCapacity distinct frame buffers: memory is
+// The producer never sees more than frameQueueCapacity() distinct frame buffers: memory is
 // bounded however long the clip.
 class BufferCountingRenderer : public FrameRenderer {
  public:
@@ -105,8 +107,15 @@ TEST(ClipTest, FramesInFlightAreBounded) {
   };
   o.raw_path = dir.file("frames.rgba");
   renderClip(anim, o, "");
-  EXPECT_LE(seen.size(), kFrameQueueCapacity);
+  EXPECT_LE(seen.size(), frameQueueCapacity(kW, kH));
   EXPECT_GE(seen.size(), 1u);
+}
+
+TEST(ClipTest, QueueHoldsAboutThirtyTwoMegabytesOfFrames) {
+  EXPECT_EQ(frameQueueCapacity(640, 480), 24u);
+  EXPECT_EQ(frameQueueCapacity(1280, 960), 8u);   // a ranked grid of 640x480 cells
+  EXPECT_EQ(frameQueueCapacity(1280, 720), 9u);
+  EXPECT_EQ(frameQueueCapacity(16, 16), 24u);
 }
 
 TEST(ClipTest, TheRendererRunsOnItsOwnThread) {
@@ -291,6 +300,73 @@ TEST(ClipTest, Fig2RawFramesHaveTheExactSize) {
   o.raw_path = dir.file("fig2.rgba");
   renderClip(anim, o, "");
   EXPECT_EQ(std::filesystem::file_size(o.raw_path), anim.frames.size() * 160 * 120 * 4);
+}
+
+std::vector<std::uint8_t> readBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// A renderer prepared on another thread while the animation is made gives the same frames as
+// one made on the render thread, on the skeleton it was prepared for and on another one.
+TEST(ClipTest, RendererPreparedDuringSynthesisGivesTheSameFrames) {
+  TempDir dir;
+  synth::Animation tall = fig2WithSpeech();
+  synth::BodyDimensions body;
+  body.upper_arm = 0.33;
+  body.forearm = 0.29;
+  tall.skeleton = synth::Skeleton::build(body);
+  for (const synth::Animation* anim : {&fig2WithSpeech(), static_cast<const synth::Animation*>(&tall)}) {
+    ClipOptions o;
+    o.encode.width = 320;
+    o.encode.height = 240;
+    o.raw_path = dir.file("plain.rgba");
+    renderClip(*anim, o, "");
+    o.raw_path = dir.file("prepared.rgba");
+    bool made_on_this_thread = false;
+    const std::thread::id caller = std::this_thread::get_id();
+    const synth::Animation got = renderClip(
+        fig2WithSpeech().skeleton,
+        [&] {
+          made_on_this_thread = std::this_thread::get_id() == caller;
+          return *anim;
+        },
+        o, "");
+    EXPECT_TRUE(made_on_this_thread);
+    EXPECT_EQ(got.frames.size(), anim->frames.size());
+    const std::vector<std::uint8_t> plain = readBytes(dir.file("plain.rgba"));
+    ASSERT_EQ(plain.size(), anim->frames.size() * 320 * 240 * 4);
+    EXPECT_TRUE(plain == readBytes(dir.file("prepared.rgba")))
+        << (anim == &tall ? "other skeleton" : "same skeleton");
+  }
+}
+
+TEST(ClipTest, AFailingSynthesisComesOutAsItIsAndLeavesNothing) {
+  TempDir dir;
+  ClipOptions o;
+  o.encode.width = 160;
+  o.encode.height = 120;
+  try {
+    renderClip(
+        fig2WithSpeech().skeleton,
+        []() -> synth::Animation { throw synth::SynthError("no such utterance"); }, o,
+        dir.file("x.mp4"));
+    ADD_FAILURE() << "no exception";
+  } catch (const synth::SynthError& e) {
+    EXPECT_NE(std::string(e.what()).find("no such utterance"), std::string::npos);
+  }
+  EXPECT_TRUE(dir.entries().empty());
+  // An animation that cannot be rendered: the clip's own error, nothing written.
+  EXPECT_THROW(renderClip(
+                   fig2WithSpeech().skeleton,
+                   [] {
+                     synth::Animation a = fig2WithSpeech();
+                     a.speech.words.clear();
+                     return a;
+                   },
+                   o, dir.file("x.mp4")),
+               RenderError);
+  EXPECT_TRUE(dir.entries().empty());
 }
 
 TEST(ClipTest, Fig2WithoutWordsIsRefused) {
