@@ -46,6 +46,10 @@ set_tests_properties(render_cli PROPERTIES LABELS "cli;render")
 add_test(NAME bvh_three COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/outside/bvh_three_test.sh
          $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
 set_tests_properties(bvh_three PROPERTIES LABELS outside)
+# Chromium (Debian's, driven by playwright-core) plays our MP4 and shows our frames.
+add_test(NAME mp4_chromium COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/outside/mp4_chromium_test.sh
+         $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
+set_tests_properties(mp4_chromium PROPERTIES LABELS outside TIMEOUT 120)
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
