@@ -167,7 +167,10 @@ void validate(const EncodeOptions& o) {
 
 std::string partialPath(const std::string& path) {
   const fs::path p(path);
-  return (p.parent_path() / ("." + p.filename().string() + ".partial")).string();
+  // Appended, not "." + name + ...: GCC 12 at -O3 warns falsely (-Wrestrict) on the latter.
+  std::string name = ".";
+  name.append(p.filename().string()).append(".partial");
+  return (p.parent_path() / name).string();
 }
 
 // --- Mp4Writer ------------------------------------------------------------------------------
