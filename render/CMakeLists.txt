@@ -17,6 +17,11 @@ add_library(gesturelab_render
   stills.cpp
 )
 add_library(gesturelab::render ALIAS gesturelab_render)
+# The RGBA -> yuv420p loops are written for the vectoriser, which GCC's -O2 cost model ("very
+# cheap") does not apply to them: 0.86 ms a 640x480 frame instead of 0.34.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(yuv.cpp PROPERTIES COMPILE_OPTIONS "-fvect-cost-model=dynamic")
+endif()
 target_include_directories(gesturelab_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(gesturelab_render PRIVATE GL_GLEXT_PROTOTYPES
   GESTURELAB_FONT_FILE="/usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf")
