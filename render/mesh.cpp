@@ -339,7 +339,7 @@ void MannequinBuilder::arm(synth::Side side) {
 
   // The shoulder cap is a sphere about the shoulder joint, which the arm's rotation leaves as it
   // is: it rides on the clavicle (with the trunk in the renderer's static layer).
-  part(p + "shoulder", p + "clavicle", Material::Sleeve).sphere(shoulder, 0.052 * s, 20, 14);
+  part(p + "shoulder", p + "clavicle", Material::Sleeve).sphere(shoulder, 0.058 * s, 20, 14);
   part(p + "upper_arm", p + "shoulder", Material::Sleeve)
       .capsule(shoulder, elbow, 0.047 * s, 0.040 * s, 14, 2);
   part(p + "forearm", p + "elbow", Material::Sleeve).capsule(elbow, wrist, 0.039 * s, 0.030 * s, 14, 2);
