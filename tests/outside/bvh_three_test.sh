@@ -2,15 +2,7 @@
 # Synthesizes two settings of the Gurley Brown utterance and has three.js's BVHLoader read each
 # BVH back (bvh_three_check.mjs). `./lab setup` installs three into tests/outside/node_modules.
 set -euo pipefail
-BIN="$1"
-ROOT="$2"
-HERE="$(cd "$(dirname "$0")" && pwd)"
-T="$(mktemp -d)"
-trap 'rm -rf "$T"' EXIT
-if [[ ! -d "$HERE/node_modules/three" ]]; then
-  echo "three.js is not installed in $HERE/node_modules: run ./lab setup" >&2
-  exit 1
-fi
+source "$(dirname "$0")/common.sh" "$1" "$2" three
 for args in "--preset vigorous" "--preset abrupt --oac 1 --rep 1"; do
   # shellcheck disable=SC2086
   "$BIN" synth "$ROOT/stimuli/data/utterances/gurley_brown.apml" $args --out "$T/a.json" --out "$T/a.bvh"
