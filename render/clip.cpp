@@ -120,15 +120,32 @@ void checkParentDirectory(const std::string& path, const std::string& what) {
   }
 }
 
+bool sameOptions(const RenderOptions& a, const RenderOptions& b) {
+  return a.width == b.width && a.height == b.height && a.samples == b.samples &&
+         a.flat_colour == b.flat_colour && a.cache_static_layer == b.cache_static_layer;
+}
+
+bool sameSkeleton(const synth::Skeleton& a, const synth::Skeleton& b) {
+  if (a.joints.size() != b.joints.size()) return false;
+  for (std::size_t j = 0; j < a.joints.size(); ++j) {
+    const synth::Joint &x = a.joints[j], &y = b.joints[j];
+    if (x.name != y.name || x.parent != y.parent || x.offset != y.offset || x.end_site != y.end_site)
+      return false;
+  }
+  return true;
+}
+
 // The body renderer with the mouth envelope of the animation's speech.
 class BodyFrameRenderer : public FrameRenderer {
  public:
-  // `renderer`: one made for anim.skeleton at `render`'s options, or null to make it here.
+  // `renderer`: one made for anim.skeleton (the caller checks) at `render`'s options, or null to
+  // make it here; one made at other options is replaced.
   BodyFrameRenderer(const synth::Animation& anim, const RenderOptions& render,
                     std::unique_ptr<BodyRenderer> renderer = nullptr)
       : anim_(anim),
-        renderer_(renderer ? std::move(renderer)
-                           : std::make_unique<BodyRenderer>(anim.skeleton, render)),
+        renderer_(renderer && sameOptions(renderer->options(), render)
+                      ? std::move(renderer)
+                      : std::make_unique<BodyRenderer>(anim.skeleton, render)),
         mouth_(anim.speech) {}
   void render(std::size_t k, Image& out) override {
     const synth::AnimationFrame& f = anim_.frames.at(k);
@@ -257,15 +274,6 @@ std::unique_ptr<FrameRenderer> makeBodyFrameRenderer(const synth::Animation& ani
   return std::make_unique<BodyFrameRenderer>(animation, render);
 }
 
-bool sameSkeleton(const synth::Skeleton& a, const synth::Skeleton& b) {
-  if (a.joints.size() != b.joints.size()) return false;
-  for (std::size_t j = 0; j < a.joints.size(); ++j) {
-    const synth::Joint &x = a.joints[j], &y = b.joints[j];
-    if (x.name != y.name || x.parent != y.parent || x.offset != y.offset || x.end_site != y.end_site)
-      return false;
-  }
-  return true;
-}
 
 // --- pipeline -------------------------------------------------------------------------------
 

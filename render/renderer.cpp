@@ -627,8 +627,9 @@ void BodyRenderer::render(const synth::AnimationFrame& frame, double mouth_open,
   const int w = d.options.width, h = d.options.height;
   const Rect full{0, 0, w, h};
   const GLuint work = d.samples > 1 ? d.ms_fbo.get() : d.fbo.get();
-  // Copies (restore, resolve) are blits without the scissor: then same-format blits are plain
-  // copies in Mesa.
+  // Blits (restore, resolve) run with the scissor test off: GL would clip them to it, and Mesa
+  // turns an unscissored blit between equal formats and sample counts (the restore) into a
+  // plain copy.
   const auto blit = [&](GLuint from, GLuint to, const Rect& r, GLbitfield what) {
     if (r.empty()) return;
     glBindFramebuffer(GL_READ_FRAMEBUFFER, from);
