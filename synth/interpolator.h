@@ -31,11 +31,11 @@ WristTcb wristTcb(const Expressivity& expr, FrameType key_type);
 // Power's velocity profile (§5.3 "higher acceleration and deceleration magnitudes", §5.4 "rapid
 // acceleration and deceleration between gesture phases"): every movement segment's spline
 // parameter u in [0,1] is re-timed as w(u) = u - a sin(2 pi u) / (2 pi): slower near the keys,
-// faster between them. a = 0.5 + 0.3 pwr, from 0.2 (weak: the flattest profile, the lowest peak
-// acceleration) through 0.5 (the generic agent's bell-shaped profile) to 0.8 (strong: sharp
-// acceleration and deceleration). w(0) = 0, w(1) = 1, w' > 0 for a < 1; every segment uses the
-// same a, so the velocity stays continuous across keys; the path itself (and so the overshoot)
-// is unchanged.
+// faster between them. a = 0.8 max(0, pwr): 0 (the spline's own timing) for pwr <= 0, up to 0.8
+// (strong: sharp acceleration and deceleration); weak power acts through the stroke-end bias
+// (overshoot) and the hand shape only — a < 0 would raise the peak acceleration too. w(0) = 0,
+// w(1) = 1, w' > 0 for a < 1; every segment uses the same a, so the velocity stays continuous
+// across keys; the path itself (and so the overshoot) is unchanged.
 double powerProfileAmount(double pwr);
 double powerProfile(double u, double a);
 
