@@ -292,7 +292,9 @@ struct BodyRenderer::Impl {
   Rect last_direct;
   std::array<Rect, kMovingLayers.size()> last_moving;  // per kMovingLayers entry
   bool layer_valid = false;                 // static_fbo holds the layer posed by layer_pose
-  std::vector<glm::mat4> layer_pose, previous_static_pose;  // per static slot
+  // Per static slot: the layer's pose, the previous frame's, and this frame's (scratch, swapped
+  // with the previous one at the end of a frame so that no frame allocates).
+  std::vector<glm::mat4> layer_pose, previous_static_pose, static_pose;
   bool have_previous = false;
   std::vector<glm::dvec3> rest;  // rest-pose world position per joint
 
@@ -655,8 +657,8 @@ void BodyRenderer::render(const synth::AnimationFrame& frame, double mouth_open,
   // The static layer is used while its pose equals the one it was drawn in; it is redrawn when
   // the pose has changed and then stayed for a frame (the first frame counts as staying), and
   // every part is drawn directly while it keeps changing.
-  std::vector<glm::mat4> static_pose;
-  static_pose.reserve(d.static_slots.size());
+  std::vector<glm::mat4>& static_pose = d.static_pose;
+  static_pose.clear();
   for (const std::size_t slot : d.static_slots) static_pose.push_back(d.models[slot]);
   bool layered = false, rebuilt = false;
   if (d.options.cache_static_layer) {
@@ -671,7 +673,7 @@ void BodyRenderer::render(const synth::AnimationFrame& frame, double mouth_open,
       d.layer_valid = layered = rebuilt = true;
     }
   }
-  d.previous_static_pose = std::move(static_pose);
+  std::swap(d.previous_static_pose, d.static_pose);
   d.have_previous = true;
 
   if (layered) {
