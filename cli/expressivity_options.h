@@ -1,13 +1,12 @@
-// The EXPRESSIVITY options shared by the subcommands (DESIGN.md "Command line"):
+// The EXPRESSIVITY options shared by the subcommands (docs/design.md "Command line"):
 // --oac X --spc X --tmp X --flt X --pwr X --rep X, --preset NAME[:STRENGTH], --agent PROFILE.xml.
 // Explicit values override the preset, the preset overrides the agent's defaults.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <array>
 #include <optional>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 #include "synth/agent.h"
 #include "synth/expressivity.h"

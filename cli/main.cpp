@@ -1,4 +1,5 @@
-// `gesturelab`: the one executable. Wires the modules together, nothing else (DESIGN.md).
+// `gesturelab`: the one executable. Wires the modules together, nothing else (docs/design.md).
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -6,8 +7,6 @@
 #include <tuple>
 #include <utility>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "cli/expressivity_options.h"
 #include "render/clip.h"
@@ -74,7 +73,8 @@ synth::Animation runSynthesis(const std::string& utterance, const cli::Expressiv
 void printFeatures(const std::vector<std::pair<std::string, const synth::Animation*>>& anims,
                    bool csv) {
   std::vector<std::vector<std::pair<std::string, double>>> rows;
-  for (const auto& [name, a] : anims) rows.push_back(synth::featureList(synth::computeFeatures(*a)));
+  for (const auto& [name, a] : anims)
+    rows.push_back(synth::featureList(synth::computeFeatures(*a)));
   if (csv) {
     std::cout << "feature";
     for (const auto& [name, a] : anims) std::cout << "," << name;
@@ -206,24 +206,27 @@ int demo(const std::string& out_dir) {
   clip.encode.height = 360;
   render::renderPaired(a_neutral, a_abrupt, render::PairLayout::SideBySide, clip,
                        out_dir + "/pair_neutral_abrupt.mp4");
-  std::printf("\nwrote %s/{neutral,abrupt}.{json,bvh,bap,wav,mp4,png}, {neutral,abrupt}_sheet.png,\n"
-              "      pair_neutral_abrupt.mp4 (A = neutral, B = abrupt)\n",
-              out_dir.c_str());
+  std::printf(
+      "\nwrote %s/{neutral,abrupt}.{json,bvh,bap,wav,mp4,png}, {neutral,abrupt}_sheet.png,\n"
+      "      pair_neutral_abrupt.mp4 (A = neutral, B = abrupt)\n",
+      out_dir.c_str());
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"GestureLab: expressive gesture synthesis (Hartmann, Mancini & Pelachaud) and "
-               "perceptual studies"};
+  CLI::App app{
+      "GestureLab: expressive gesture synthesis (Hartmann, Mancini & Pelachaud) and "
+      "perceptual studies"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "help for every subcommand");
 
   SynthCommand sc;
   CLI::App* synth_cmd = app.add_subcommand("synth", "synthesize an APML utterance to an animation");
   synth_cmd->add_option("utterance", sc.utterance, "UTTERANCE.apml")->required();
-  synth_cmd->add_option("--out,-o", sc.outputs, "output FILE.{json,bvh,bap} (repeatable)")->required();
+  synth_cmd->add_option("--out,-o", sc.outputs, "output FILE.{json,bvh,bap} (repeatable)")
+      ->required();
   synth_cmd->add_option("--wav", sc.wav, "also write the speech audio (16 kHz WAV)");
   synth_cmd->add_option("--lexicon", sc.lexicon, "gesture lexicon directory (default: built-in)");
   synth_cmd->add_option("--fps", sc.fps, "frames per second")->check(CLI::Range(1, 240));
@@ -232,20 +235,23 @@ int main(int argc, char** argv) {
 
   SynthCommand fc;
   bool csv = false;
-  CLI::App* feat_cmd = app.add_subcommand("features", "motion features of an animation (manipulation check)");
+  CLI::App* feat_cmd =
+      app.add_subcommand("features", "motion features of an animation (manipulation check)");
   feat_cmd->add_option("input", fc.utterance, "ANIMATION.json or UTTERANCE.apml")->required();
   feat_cmd->add_flag("--csv", csv, "print CSV");
   feat_cmd->add_option("--lexicon", fc.lexicon, "gesture lexicon directory (default: built-in)");
   fc.expr.add(*feat_cmd);
 
   RenderCommand rc;
-  CLI::App* render_cmd =
-      app.add_subcommand("render", "synthesize an utterance and render it to an MP4 clip with its speech");
+  CLI::App* render_cmd = app.add_subcommand(
+      "render", "synthesize an utterance and render it to an MP4 clip with its speech");
   render_cmd->add_option("utterance", rc.utterance, "UTTERANCE.apml")->required();
   render_cmd->add_option("--out,-o", rc.out, "output FILE.mp4 (H.264 + AAC, faststart)");
-  render_cmd->add_option("--size", rc.size, "frame size WxH (even, 16..8192)")->capture_default_str();
+  render_cmd->add_option("--size", rc.size, "frame size WxH (even, 16..8192)")
+      ->capture_default_str();
   render_cmd->add_option("--fps", rc.fps, "frames per second (1..120)")->capture_default_str();
-  render_cmd->add_option("--crf", rc.crf, "x264 constant rate factor (0..51)")->capture_default_str();
+  render_cmd->add_option("--crf", rc.crf, "x264 constant rate factor (0..51)")
+      ->capture_default_str();
   render_cmd->add_option("--x264-preset", rc.x264_preset, "x264 preset (ultrafast .. placebo)")
       ->capture_default_str();
   render_cmd->add_option("--still", rc.still, "also write the frame at the first stroke end (PNG)");

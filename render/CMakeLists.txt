@@ -6,6 +6,7 @@ find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
 
 add_library(gesturelab_render
+  error.cpp
   gl_context.cpp
   mesh.cpp
   renderer.cpp

@@ -129,7 +129,8 @@ bool sameSkeleton(const synth::Skeleton& a, const synth::Skeleton& b) {
   if (a.joints.size() != b.joints.size()) return false;
   for (std::size_t j = 0; j < a.joints.size(); ++j) {
     const synth::Joint &x = a.joints[j], &y = b.joints[j];
-    if (x.name != y.name || x.parent != y.parent || x.offset != y.offset || x.end_site != y.end_site)
+    if (x.name != y.name || x.parent != y.parent || x.offset != y.offset ||
+        x.end_site != y.end_site)
       return false;
   }
   return true;
@@ -273,7 +274,6 @@ std::unique_ptr<FrameRenderer> makeBodyFrameRenderer(const synth::Animation& ani
                                                      const RenderOptions& render) {
   return std::make_unique<BodyFrameRenderer>(animation, render);
 }
-
 
 // --- pipeline -------------------------------------------------------------------------------
 
@@ -440,7 +440,8 @@ synth::Animation renderClip(const synth::Skeleton& skeleton,
   auto slot = std::make_shared<std::unique_ptr<BodyRenderer>>(std::move(prepared));
   ClipOptions with_renderer = options;
   with_renderer.frame_renderer = [slot](const synth::Animation& a, const RenderOptions& r) {
-    return std::unique_ptr<FrameRenderer>(std::make_unique<BodyFrameRenderer>(a, r, std::move(*slot)));
+    return std::unique_ptr<FrameRenderer>(
+        std::make_unique<BodyFrameRenderer>(a, r, std::move(*slot)));
   };
   renderClip(anim, with_renderer, out_path);
   return anim;

@@ -1,8 +1,9 @@
 // MP4 writer on libavformat/libavcodec, following FFmpeg's doc/examples/mux.c and
-// encode_video.c: one struct per output stream (codec context, frame, packet, resampler), the send-frame / receive-packet loop that stops on EAGAIN / EOF, a null frame to
-// flush, timestamps rescaled from the codec to the stream time base, AVFMT_GLOBALHEADER
-// honoured, the trailer written before the file is closed. Unlike the examples, errors become
-// RenderError with av_strerror's text, and every C handle has an RAII deleter.
+// encode_video.c: one struct per output stream (codec context, frame, packet, resampler), the
+// send-frame / receive-packet loop that stops on EAGAIN / EOF, a null frame to flush, timestamps
+// rescaled from the codec to the stream time base, AVFMT_GLOBALHEADER honoured, the trailer written
+// before the file is closed. Unlike the examples, errors become RenderError with av_strerror's
+// text, and every C handle has an RAII deleter.
 #include "render/encoder.h"
 
 #include <algorithm>
@@ -377,8 +378,8 @@ void Mp4Writer::writeVideoFrame(const Image& rgba) {
   AVFrame* f = m.video.frame.get();
   // The encoder may still reference the previous frame's buffers.
   check(av_frame_make_writable(f), m.where() + ": making the video frame writable");
-  rgbaToYuv420(rgba, {f->data[0], f->linesize[0], f->data[1], f->linesize[1], f->data[2],
-                      f->linesize[2]});
+  rgbaToYuv420(
+      rgba, {f->data[0], f->linesize[0], f->data[1], f->linesize[1], f->data[2], f->linesize[2]});
   f->pts = m.video.next_pts++;
   m.encodeVideo(f);
 }

@@ -20,7 +20,8 @@ namespace {
 
 struct OsMesaDeleter {
   void operator()(osmesa_context* ctx) const {
-    if (OSMesaGetCurrentContext() == ctx) OSMesaMakeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
+    if (OSMesaGetCurrentContext() == ctx)
+      OSMesaMakeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
     OSMesaDestroyContext(ctx);
   }
 };
@@ -60,8 +61,8 @@ class OsMesaContext final : public GlContext {
   void makeCurrent() override {
     if (OSMesaGetCurrentContext() == ctx_.get()) return;
     if (!OSMesaMakeCurrent(ctx_.get(), buffer_.data(), GL_UNSIGNED_BYTE, width_, height_)) {
-      throw RenderError("OSMesa: cannot make the context current (" + std::to_string(width_) +
-                        "x" + std::to_string(height_) + " RGBA buffer)");
+      throw RenderError("OSMesa: cannot make the context current (" + std::to_string(width_) + "x" +
+                        std::to_string(height_) + " RGBA buffer)");
     }
   }
 

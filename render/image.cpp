@@ -26,7 +26,8 @@ void checkImage(const Image& img, const std::string& what) {
     throw RenderError(what + ": image size " + std::to_string(img.width) + "x" +
                       std::to_string(img.height) + " is not positive");
   }
-  const auto expected = static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height) * 4;
+  const auto expected =
+      static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height) * 4;
   if (img.rgba.size() != expected) {
     throw RenderError(what + ": image has " + std::to_string(img.rgba.size()) +
                       " bytes, expected width*height*4 = " + std::to_string(expected));
@@ -115,8 +116,7 @@ void writePng(const Image& img, const std::string& path) {
   image.format = PNG_FORMAT_RGBA;
   {
     PngImageGuard guard{&image};
-    if (!png_image_write_to_stdio(&image, file.get(), 0, img.rgba.data(), img.width * 4,
-                                  nullptr)) {
+    if (!png_image_write_to_stdio(&image, file.get(), 0, img.rgba.data(), img.width * 4, nullptr)) {
       const std::string why = image.message;
       file.reset();
       fail(why);
@@ -203,8 +203,8 @@ ContactSheetLayout contactSheetLayout(int count, int still_width, int still_heig
   const int cols = std::min(columns, count);
   const int rows = (count + cols - 1) / cols;
   L.thumb_width = thumb_width;
-  L.thumb_height = std::max(
-      1, static_cast<int>(std::lround(static_cast<double>(thumb_width) * still_height / still_width)));
+  L.thumb_height = std::max(1, static_cast<int>(std::lround(static_cast<double>(thumb_width) *
+                                                            still_height / still_width)));
   const int caption = with_captions ? kContactSheetCaptionHeight : 0;
   const int g = kContactSheetGap;
   L.width = cols * L.thumb_width + (cols + 1) * g;

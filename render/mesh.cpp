@@ -7,8 +7,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <initializer_list>
 #include <glm/geometric.hpp>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -28,9 +28,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 using glm::dvec3;
 
-double spow(double x, double e) {
-  return x < 0 ? -std::pow(-x, e) : std::pow(x, e);
-}
+double spow(double x, double e) { return x < 0 ? -std::pow(-x, e) : std::pow(x, e); }
 
 // Appends shapes to one part; positions are given in rest-pose world coordinates and stored
 // relative to `origin` (the joint's rest position).
@@ -139,7 +137,8 @@ class PartBuilder {
       const dvec3 n = glm::cross(at(t + 1) - at(t), at(t + 2) - at(t));
       const dvec3 c = (at(t) + at(t + 1) + at(t + 2)) / 3.0;
       if (glm::dot(n, dvec3(c.x, 0.0, c.z - lo.zc)) < 0) {
-        for (std::size_t k = firstIndex_; k + 2 < idx.size(); k += 3) std::swap(idx[k + 1], idx[k + 2]);
+        for (std::size_t k = firstIndex_; k + 2 < idx.size(); k += 3)
+          std::swap(idx[k + 1], idx[k + 2]);
       }
     }
     std::vector<dvec3> acc(p.size(), dvec3(0.0));
@@ -147,7 +146,8 @@ class PartBuilder {
       const dvec3 n = glm::cross(at(k + 1) - at(k), at(k + 2) - at(k));
       for (int v = 0; v < 3; ++v) acc[idx[k + static_cast<std::size_t>(v)] - base] += n;
     }
-    for (std::size_t v = 0; v < p.size(); ++v) part_.normals[base + v] = glm::vec3(glm::normalize(acc[v]));
+    for (std::size_t v = 0; v < p.size(); ++v)
+      part_.normals[base + v] = glm::vec3(glm::normalize(acc[v]));
   }
 
  private:
@@ -190,8 +190,8 @@ class PartBuilder {
     for (std::size_t t = firstIndex_; t + 2 < idx.size(); t += 3) {
       const glm::vec3 &a = part_.positions[idx[t]], &b = part_.positions[idx[t + 1]],
                       &c = part_.positions[idx[t + 2]];
-      const glm::vec3 n = part_.normals[idx[t]] + part_.normals[idx[t + 1]] +
-                          part_.normals[idx[t + 2]];
+      const glm::vec3 n =
+          part_.normals[idx[t]] + part_.normals[idx[t + 1]] + part_.normals[idx[t + 2]];
       if (glm::dot(glm::cross(b - a, c - a), n) < 0) std::swap(idx[t + 1], idx[t + 2]);
     }
   }
@@ -294,7 +294,8 @@ Mannequin MannequinBuilder::build() {
       .superellipsoid(hc + dvec3(0, 0.014, -0.016) * hs, hr * dvec3(1.06, 0.97, 0.98), 0.8, 14, 9);
   // A point on the face (the head surface's +z side) at lateral dx and height dy from the centre.
   auto face = [&](double dx, double dy) {
-    const double t = 1.0 - std::pow(std::abs(dx / hr.x), 2 / he) - std::pow(std::abs(dy / hr.y), 2 / he);
+    const double t =
+        1.0 - std::pow(std::abs(dx / hr.x), 2 / he) - std::pow(std::abs(dy / hr.y), 2 / he);
     return dvec3(dx, hc.y + dy, hc.z + hr.z * std::pow(std::max(t, 0.0), he / 2));
   };
   for (const double sx : {-1.0, 1.0}) {
@@ -323,7 +324,8 @@ Mannequin MannequinBuilder::build() {
   for (PartMesh& p : out_.parts) {
     bool rigid_part = true;
     for (const SkinWeight& w : p.skin) {
-      if (!(w.joint_a == p.joint && (w.joint_b == p.joint || w.weight_b == 0.0f))) rigid_part = false;
+      if (!(w.joint_a == p.joint && (w.joint_b == p.joint || w.weight_b == 0.0f)))
+        rigid_part = false;
     }
     if (rigid_part) p.skin.clear();
   }
@@ -342,7 +344,8 @@ void MannequinBuilder::arm(synth::Side side) {
   part(p + "shoulder", p + "clavicle", Material::Sleeve).sphere(shoulder, 0.058 * s, 20, 14);
   part(p + "upper_arm", p + "shoulder", Material::Sleeve)
       .capsule(shoulder, elbow, 0.047 * s, 0.040 * s, 14, 2);
-  part(p + "forearm", p + "elbow", Material::Sleeve).capsule(elbow, wrist, 0.039 * s, 0.030 * s, 14, 2);
+  part(p + "forearm", p + "elbow", Material::Sleeve)
+      .capsule(elbow, wrist, 0.039 * s, 0.030 * s, 14, 2);
 
   // Hand (wrist to fingertips), scaled with the hand length (wrist to middle fingertip).
   const dvec3 mid1 = pos(p + "middle1");
@@ -351,20 +354,25 @@ void MannequinBuilder::arm(synth::Side side) {
   const double z_front = pos(p + "index1").z - wrist.z, z_back = pos(p + "pinky1").z - wrist.z;
   part(p + "wrist", p + "wrist", hand).sphere(wrist, 0.027 * k, 8, 4);
   part(p + "palm", p + "wrist", hand)
-      .superellipsoid(wrist + dvec3(0, -0.5 * palm_len + 0.002, 0.5 * (z_front + z_back)),
-                      {0.0155 * k, 0.5 * palm_len + 0.008 * k, 0.5 * (z_front - z_back) + 0.0105 * k},
-                      0.45, 10, 6);
+      .superellipsoid(
+          wrist + dvec3(0, -0.5 * palm_len + 0.002, 0.5 * (z_front + z_back)),
+          {0.0155 * k, 0.5 * palm_len + 0.008 * k, 0.5 * (z_front - z_back) + 0.0105 * k}, 0.45, 10,
+          6);
   struct Finger {
     const char* name;
     double radius;
   };
-  const std::array<Finger, 5> fingers = {
-      {{"thumb", 0.0115}, {"index", 0.0095}, {"middle", 0.0098}, {"ring", 0.0092}, {"pinky", 0.0082}}};
+  const std::array<Finger, 5> fingers = {{{"thumb", 0.0115},
+                                          {"index", 0.0095},
+                                          {"middle", 0.0098},
+                                          {"ring", 0.0092},
+                                          {"pinky", 0.0082}}};
   for (const Finger& f : fingers) {
     for (int seg = 1; seg <= 3; ++seg) {
       const std::string j = p + f.name + std::to_string(seg);
       const dvec3 a = pos(j), b = a + boneVector(j);
-      const double r0 = f.radius * k * (1.0 - 0.07 * (seg - 1)), r1 = f.radius * k * (1.0 - 0.07 * seg);
+      const double r0 = f.radius * k * (1.0 - 0.07 * (seg - 1)),
+                   r1 = f.radius * k * (1.0 - 0.07 * seg);
       // Six sides and conical ends (one cap ring): fingers are a few pixels wide at video sizes.
       part(j, j, hand).capsule(a, b, r0, r1, 6, 1);
     }

@@ -2,7 +2,7 @@
 // superellipsoids with smooth per-vertex normals) from the synth skeleton's rest offsets.
 //
 // Frames: a part's vertices are in the rest frame of the joint it is attached to — world axes
-// (DESIGN.md: metres, +x the agent's left, +y up, +z towards the viewer; every joint's rest
+// (docs/design.md: metres, +x the agent's left, +y up, +z towards the viewer; every joint's rest
 // orientation is the world frame, synth/skeleton.h) with the joint's rest position as origin. The
 // renderer places a part with the joint's forward-kinematics world transform
 // x_world = pos[joint] + world_rot[joint] * x_part. Triangles wind counter-clockwise seen from
@@ -11,10 +11,9 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <glm/vec3.hpp>
 #include <string>
 #include <vector>
-
-#include <glm/vec3.hpp>
 
 #include "synth/skeleton.h"
 
@@ -23,15 +22,15 @@ namespace gesturelab::render {
 // What a part is made of: selects its colour (lit palette, or the flat test palette of
 // renderer.h). Hands have one material per side so that the flat test mode can find them.
 enum class Material : std::uint8_t {
-  Skin,         // head, neck, nose
-  Shirt,        // torso, shoulders (trapezius)
-  Sleeve,       // shoulder caps, upper arms, forearms
-  Trousers,     // pelvis
+  Skin,      // head, neck, nose
+  Shirt,     // torso, shoulders (trapezius)
+  Sleeve,    // shoulder caps, upper arms, forearms
+  Trousers,  // pelvis
   Hair,
   EyeWhite,
   Pupil,
   Mouth,
-  HandRight,    // palm, thumb and fingers of the right hand (lit: skin)
+  HandRight,  // palm, thumb and fingers of the right hand (lit: skin)
   HandLeft,
   MarkerRight,  // wrist-joint markers (flat test mode only)
   MarkerLeft,
@@ -55,12 +54,12 @@ struct SkinWeight {
 };
 
 struct PartMesh {
-  std::string name;   // "head", "r_upper_arm", "l_index2", ...
-  int joint = -1;     // index into synth::Skeleton::joints
+  std::string name;  // "head", "r_upper_arm", "l_index2", ...
+  int joint = -1;    // index into synth::Skeleton::joints
   Attachment attachment = Attachment::Joint;
   Material material = Material::Skin;
-  std::vector<glm::vec3> positions;  // metres, the joint's rest frame
-  std::vector<glm::vec3> normals;    // unit, same frame, one per position
+  std::vector<glm::vec3> positions;    // metres, the joint's rest frame
+  std::vector<glm::vec3> normals;      // unit, same frame, one per position
   std::vector<std::uint32_t> indices;  // triangles, into positions
   // Empty: every vertex follows `joint` rigidly. Otherwise one entry per position (the trunk,
   // which bends smoothly between pelvis, spine and chest).

@@ -8,8 +8,9 @@
 // cached static layer (colour and depth) while they do not move; a frame then copies that layer
 // back under the screen rectangles of the arms and the mouth (this frame's and the last), draws
 // those parts over it and resolves only those rectangles. Index order is static parts, mouth and
-// arms, markers, so both ways draw the same triangles in the same order (the same pixels). The projection is mirrored vertically (and the front-face winding
-// with it) so that GL's bottom-up rows come back with row 0 at the image top, with no copy.
+// arms, markers, so both ways draw the same triangles in the same order (the same pixels). The
+// projection is mirrored vertically (and the front-face winding with it) so that GL's bottom-up
+// rows come back with row 0 at the image top, with no copy.
 #include "render/renderer.h"
 
 #include <GL/gl.h>
@@ -17,8 +18,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstddef>
+#include <cstdio>
 #include <glm/ext/matrix_clip_space.hpp>
 #include <glm/ext/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -262,8 +263,8 @@ struct BodyRenderer::Impl {
   // destroyed in reverse order, and ~Impl makes the context current first).
   std::unique_ptr<GlContext> context;
   GlName program, vao, vbo, ibo;
-  GlName ms_fbo, ms_colour, ms_depth;   // multisample target (when samples > 1)
-  GlName fbo, colour, depth;            // single-sample target: resolve / readback
+  GlName ms_fbo, ms_colour, ms_depth;              // multisample target (when samples > 1)
+  GlName fbo, colour, depth;                       // single-sample target: resolve / readback
   GlName static_fbo, static_colour, static_depth;  // the cached static layer (work-target format)
 
   synth::Skeleton skeleton;
@@ -291,7 +292,7 @@ struct BodyRenderer::Impl {
   enum class Mode { None, Direct, Layered } last_mode = Mode::None;
   Rect last_direct;
   std::array<Rect, kMovingLayers.size()> last_moving;  // per kMovingLayers entry
-  bool layer_valid = false;                 // static_fbo holds the layer posed by layer_pose
+  bool layer_valid = false;  // static_fbo holds the layer posed by layer_pose
   // Per static slot: the layer's pose, the previous frame's, and this frame's (scratch, swapped
   // with the previous one at the end of a frame so that no frame allocates).
   std::vector<glm::mat4> layer_pose, previous_static_pose, static_pose;
@@ -337,8 +338,8 @@ struct BodyRenderer::Impl {
   // Per-frame scratch, reused.
   synth::Pose pose;
   std::vector<glm::dmat3> world_rot;
-  std::vector<glm::dmat4> skin;    // per slot, double precision (bounds)
-  std::vector<glm::mat4> models;   // per slot, uploaded
+  std::vector<glm::dmat4> skin;   // per slot, double precision (bounds)
+  std::vector<glm::mat4> models;  // per slot, uploaded
 
   ~Impl() {
     if (context) {
@@ -436,9 +437,12 @@ BodyRenderer::BodyRenderer(const synth::Skeleton& skeleton, const RenderOptions&
   for (int j = 0; j < joints; ++j) {
     const synth::Joint& joint = skeleton.joints[static_cast<std::size_t>(j)];
     Layer& l = layer_of[static_cast<std::size_t>(j)];
-    if (joint.name == "r_shoulder") l = Layer::RightArm;
-    else if (joint.name == "l_shoulder") l = Layer::LeftArm;
-    else if (joint.parent >= 0) l = layer_of[static_cast<std::size_t>(joint.parent)];
+    if (joint.name == "r_shoulder")
+      l = Layer::RightArm;
+    else if (joint.name == "l_shoulder")
+      l = Layer::LeftArm;
+    else if (joint.parent >= 0)
+      l = layer_of[static_cast<std::size_t>(joint.parent)];
   }
   for (const PartMesh& part : d.mannequin.parts) {
     if (part.positions.empty()) continue;
@@ -463,7 +467,8 @@ BodyRenderer::BodyRenderer(const synth::Skeleton& skeleton, const RenderOptions&
         const SkinWeight& sw = part.skin[i];
         v.slot_a = toSlot(sw.joint_a);
         v.slot_b = toSlot(sw.joint_b);
-        v.weight_b = static_cast<std::uint8_t>(std::lround(std::clamp(sw.weight_b, 0.0f, 1.0f) * 255));
+        v.weight_b =
+            static_cast<std::uint8_t>(std::lround(std::clamp(sw.weight_b, 0.0f, 1.0f) * 255));
       } else {
         v.slot_a = v.slot_b = toSlot(part.joint);
       }
@@ -611,10 +616,12 @@ void BodyRenderer::render(const synth::AnimationFrame& frame, double mouth_open,
   }
   d.context->makeCurrent();
 
-  for (std::size_t j = 0; j < joints; ++j) d.pose.local[j] = synth::eulerZXYToMatrix(frame.euler[j]);
+  for (std::size_t j = 0; j < joints; ++j)
+    d.pose.local[j] = synth::eulerZXYToMatrix(frame.euler[j]);
   d.pose.root = frame.root;
   const std::vector<glm::dvec3> pos = synth::forwardKinematics(d.skeleton, d.pose, &d.world_rot);
-  for (std::size_t j = 0; j < joints; ++j) d.skin[j] = skinMatrix(d.world_rot[j], pos[j], d.rest[j]);
+  for (std::size_t j = 0; j < joints; ++j)
+    d.skin[j] = skinMatrix(d.world_rot[j], pos[j], d.rest[j]);
   // Mouth: the head's transform after a vertical scale about the mouth centre (rest world).
   const auto head = static_cast<std::size_t>(d.mannequin.head_joint);
   const glm::dvec3 c = d.rest[head] + glm::dvec3(d.mannequin.mouth_centre);
@@ -640,8 +647,9 @@ void BodyRenderer::render(const synth::AnimationFrame& frame, double mouth_open,
   };
   const auto draw = [&](GLsizei first, GLsizei count) {
     if (count <= 0) return;
-    glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT,
-                   reinterpret_cast<const void*>(static_cast<std::size_t>(first) * sizeof(std::uint32_t)));
+    glDrawElements(
+        GL_TRIANGLES, count, GL_UNSIGNED_INT,
+        reinterpret_cast<const void*>(static_cast<std::size_t>(first) * sizeof(std::uint32_t)));
   };
   const auto drawMarkers = [&] {
     if (!d.options.flat_colour || d.marker_count == 0) return;

@@ -1,11 +1,11 @@
 // Offscreen body renderer: the mannequin of render/mesh.h posed by an animation frame, drawn with
 // OpenGL 3.3 core through an OSMesa context, multisampled, read back as an RGBA image.
 //
-// Camera (world frame of DESIGN.md: metres, +x the agent's left, +y up, +z towards the viewer):
-// a perspective camera on the +z axis at (0, kCameraHeight, kCameraDistance) looking straight
-// along -z (no tilt, no roll), i.e. the viewer faces the agent. Image x grows with world +x, so
-// the agent's LEFT hand (+x) appears on the image's RIGHT and the agent's right hand (x < 0) on
-// the image's left, as when facing a person. The vertical field of view is chosen so that the
+// Camera (world frame of docs/design.md: metres, +x the agent's left, +y up, +z towards the
+// viewer): a perspective camera on the +z axis at (0, kCameraHeight, kCameraDistance) looking
+// straight along -z (no tilt, no roll), i.e. the viewer faces the agent. Image x grows with world
+// +x, so the agent's LEFT hand (+x) appears on the image's RIGHT and the agent's right hand (x < 0)
+// on the image's left, as when facing a person. The vertical field of view is chosen so that the
 // framing box — lateral |x| <= kFrameHalfWidth, height kFrameBottom .. kFrameTop, on the plane
 // z = 0 — just fits the image ("contain"): at 4:3 the box's width fills the image and the height
 // shown grows to 2 * kFrameHalfWidth / aspect; at wider aspects the box's height fills it. This
@@ -17,12 +17,11 @@
 
 #include <array>
 #include <cstdint>
-#include <memory>
-#include <string>
-
 #include <glm/mat4x4.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <memory>
+#include <string>
 
 #include "render/image.h"
 #include "render/mesh.h"
@@ -31,13 +30,13 @@
 
 namespace gesturelab::render {
 
-inline constexpr double kFrameHalfWidth = 0.85;   // m, lateral half extent of the framing box
-inline constexpr double kFrameBottom = 0.80;      // m
-inline constexpr double kFrameTop = 2.00;         // m
+inline constexpr double kFrameHalfWidth = 0.85;  // m, lateral half extent of the framing box
+inline constexpr double kFrameBottom = 0.80;     // m
+inline constexpr double kFrameTop = 2.00;        // m
 inline constexpr double kCameraHeight = 0.5 * (kFrameBottom + kFrameTop);  // m, = box centre
-inline constexpr double kCameraDistance = 3.2;    // m, from the plane z = 0
+inline constexpr double kCameraDistance = 3.2;               // m, from the plane z = 0
 inline constexpr double kNearPlane = 0.5, kFarPlane = 10.0;  // m, from the camera
-inline constexpr int kMaxImageSize = 8192;        // px, per side
+inline constexpr int kMaxImageSize = 8192;                   // px, per side
 
 struct RenderOptions {
   int width = 640, height = 480;  // px; even (yuv420 video), 2 .. kMaxImageSize
@@ -93,9 +92,9 @@ class BodyRenderer {
   void releaseContext();
 
   const RenderOptions& options() const;
-  const Mannequin& mannequin() const;      // the geometry as built (triangle count etc.)
-  std::string glDescription() const;       // the context's description (renderer, GL version)
-  glm::dmat4 viewProjection() const;       // world -> clip (OpenGL conventions, y up)
+  const Mannequin& mannequin() const;  // the geometry as built (triangle count etc.)
+  std::string glDescription() const;   // the context's description (renderer, GL version)
+  glm::dmat4 viewProjection() const;   // world -> clip (OpenGL conventions, y up)
 
  private:
   struct Impl;

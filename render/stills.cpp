@@ -36,8 +36,9 @@ void writeContactSheet(const synth::Animation& anim, const RenderOptions& render
     captions.push_back(ends[i].caption);
   }
   Image sheet = contactSheet(stills, captions, columns, thumb_width);
-  const ContactSheetLayout layout = contactSheetLayout(
-      static_cast<int>(stills.size()), stills[0].width, stills[0].height, columns, thumb_width, true);
+  const ContactSheetLayout layout =
+      contactSheetLayout(static_cast<int>(stills.size()), stills[0].width, stills[0].height,
+                         columns, thumb_width, true);
   LabelPainter painter(kContactSheetCaptionHeight - 8);
   for (std::size_t i = 0; i < layout.captions.size(); ++i)
     painter.draw(sheet, captions[i], layout.captions[i].x + 2, layout.captions[i].y + 2);

@@ -1,4 +1,4 @@
-# gesturelab::synth — the pure synthesis core (DESIGN.md): no GL, video, HTTP or SQL here.
+# gesturelab::synth — the pure synthesis core (docs/design.md): no GL, video, HTTP or SQL here.
 find_library(FLITE_LIB flite REQUIRED)
 find_library(FLITE_USENGLISH_LIB flite_usenglish REQUIRED)
 find_library(FLITE_CMULEX_LIB flite_cmulex REQUIRED)

@@ -221,8 +221,8 @@ class AgentReader {
     }
 
     if (element == "fluidity") {
-      // DESIGN.md, FLT: the retraction threshold base + gain * flt (seconds) must stay > 0 over
-      // flt in [-1, 1]; with gain >= 0 its minimum is base - gain, at flt = -1.
+      // docs/design.md, FLT: the retraction threshold base + gain * flt (seconds) must stay > 0
+      // over flt in [-1, 1]; with gain >= 0 its minimum is base - gain, at flt = -1.
       const double low = profile.retract_threshold_base - profile.retract_threshold_gain;
       if (!(low > 0)) {
         throw SynthError(xml_.locOf(el),

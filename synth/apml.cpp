@@ -123,7 +123,7 @@ class ApmlReader {
     tag.loc = xml_.locOf(el);
     for (pugi::xml_attribute attr : el.attributes()) tag.attrs[attr.name()] = attr.value();
     if (pugi::xml_attribute attr = el.attribute("intensity")) {
-      // DESIGN.md, OAC filter: intensity in [0,1]; a tag without one has 0.5.
+      // docs/design.md, OAC filter: intensity in [0,1]; a tag without one has 0.5.
       const std::optional<double> value = parseNumber(attr.value());
       if (!value || *value < 0.0 || *value > 1.0) {
         throw SynthError(xml_.locOf(attr), "intensity must be a number in [0,1], got \"" +

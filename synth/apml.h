@@ -20,7 +20,8 @@ struct ApmlTag {
   int last_word = -1;  // inclusive; last_word < first_word: the tag spans no word
   int depth = 0;       // nesting depth (0 = outermost)
   SourceLocation loc;  // where the start tag is
-  // DESIGN.md, OAC filter: a tag without `intensity` has 0.5. Range [0,1], checked at parse time.
+  // docs/design.md, OAC filter: a tag without `intensity` has 0.5. Range [0,1], checked at parse
+  // time.
   double intensity = 0.5;
   bool has_intensity = false;
 };

@@ -1,10 +1,10 @@
-// Exporters: animation JSON (DESIGN.md contract), BVH, MPEG-4 BAP. Each writes to a temporary
-// file beside the target and renames it when complete, so a failure leaves no partial output.
+// Exporters: animation JSON (the docs/formats.md contract), BVH, MPEG-4 BAP. Each writes to a
+// temporary file beside the target and renames it when complete, so a failure leaves no partial
+// output.
 #pragma once
 
-#include <string>
-
 #include <nlohmann/json_fwd.hpp>
+#include <string>
 
 #include "synth/animation.h"
 

@@ -1,7 +1,8 @@
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "synth/error.h"
 #include "synth/export.h"

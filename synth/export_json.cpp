@@ -1,8 +1,7 @@
-// The animation JSON of DESIGN.md ("Animation JSON"); field names there are the contract.
+// The animation JSON (docs/formats.md, "Animation JSON"); the field names there are the contract.
 #include <fstream>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "synth/error.h"
 #include "synth/export.h"
@@ -21,9 +20,12 @@ glm::dvec3 toVec(const json& j) {
 
 const char* handsName(Handedness h) {
   switch (h) {
-    case Handedness::Right: return "right";
-    case Handedness::Left: return "left";
-    case Handedness::Both: return "both";
+    case Handedness::Right:
+      return "right";
+    case Handedness::Left:
+      return "left";
+    case Handedness::Both:
+      return "both";
   }
   return "right";
 }
@@ -36,9 +38,9 @@ Handedness handsFromName(const std::string& s) {
 }
 
 FrameType frameTypeFromName(const std::string& s) {
-  for (FrameType t : {FrameType::Preparation, FrameType::PreStrokeHold, FrameType::StrokeStart,
-                      FrameType::Stroke, FrameType::StrokeEnd, FrameType::PostStrokeHold,
-                      FrameType::Retraction, FrameType::Rest})
+  for (FrameType t :
+       {FrameType::Preparation, FrameType::PreStrokeHold, FrameType::StrokeStart, FrameType::Stroke,
+        FrameType::StrokeEnd, FrameType::PostStrokeHold, FrameType::Retraction, FrameType::Rest})
     if (toString(t) == s) return t;
   throw SynthError("unknown phase type '" + s + "'");
 }
@@ -51,7 +53,8 @@ json animationToJson(const Animation& anim) {
   j["duration"] = anim.duration;
   j["utterance"] = anim.utterance;
   json ex = json::object();
-  for (std::string_view name : Expressivity::kNames) ex[std::string(name)] = anim.expressivity[name];
+  for (std::string_view name : Expressivity::kNames)
+    ex[std::string(name)] = anim.expressivity[name];
   j["expressivity"] = ex;
   j["solar_plexus"] = vec(anim.solar_plexus);
 
@@ -69,7 +72,8 @@ json animationToJson(const Animation& anim) {
   for (const AnimatedGesture& g : anim.gestures) {
     json phases = json::array();
     for (const PhaseSpan& p : g.phases)
-      phases.push_back({{"type", std::string(toString(p.type))}, {"start", p.start}, {"end", p.end}});
+      phases.push_back(
+          {{"type", std::string(toString(p.type))}, {"start", p.start}, {"end", p.end}});
     gestures.push_back({{"id", g.id},
                         {"prototype", g.prototype},
                         {"hands", handsName(g.hands)},
@@ -84,8 +88,11 @@ json animationToJson(const Animation& anim) {
 
   json skel = json::array();
   for (const Joint& jt : anim.skeleton.joints)
-    skel.push_back({{"name", jt.name}, {"parent", jt.parent}, {"offset", vec(jt.offset)},
-                    {"end_site", vec(jt.end_site)}, {"bap", jt.bap}});
+    skel.push_back({{"name", jt.name},
+                    {"parent", jt.parent},
+                    {"offset", vec(jt.offset)},
+                    {"end_site", vec(jt.end_site)},
+                    {"bap", jt.bap}});
   j["skeleton"] = skel;
 
   json frames = json::array();

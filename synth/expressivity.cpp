@@ -1,4 +1,4 @@
-// The six expressivity dimensions (§3) and the named presets of §5.4 (DESIGN.md, "Presets").
+// The six expressivity dimensions (§3) and the named presets of §5.4 (docs/design.md, "Presets").
 #include "synth/expressivity.h"
 
 #include <set>
@@ -50,7 +50,8 @@ double Expressivity::operator[](std::string_view name) const {
 }
 
 std::pair<double, double> Expressivity::range(std::string_view name) {
-  // §3 / DESIGN.md: oac in [0,1] (0 = no nonverbal behaviour); the others in [-1,1], 0 = generic.
+  // §3 / docs/design.md: oac in [0,1] (0 = no nonverbal behaviour); the others in [-1,1], 0 =
+  // generic.
   return indexOf(name) == 0 ? std::pair{0.0, 1.0} : std::pair{-1.0, 1.0};
 }
 

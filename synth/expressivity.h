@@ -1,5 +1,5 @@
 // The six expressivity dimensions of §3: oac in [0,1]; spc, tmp, flt, pwr, rep in [-1,1].
-// Zero is the generic agent. Out-of-range values are an error, never clamped (DESIGN.md).
+// Zero is the generic agent. Out-of-range values are an error, never clamped (docs/design.md).
 #pragma once
 
 #include <array>

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <glm/geometric.hpp>
 
 namespace gesturelab::synth {
@@ -113,8 +112,10 @@ MotionFeatures computeFeatures(const Animation& anim) {
         if (!usesHand(g.hands, s)) continue;
         for (int k = std::max(1, static_cast<int>(std::ceil(p.start * anim.fps)));
              k + 1 < n && k <= static_cast<int>(std::floor(p.end * anim.fps)); ++k) {
-          const double v_after = glm::length(anim.frames[k + 1].wrist[s] - anim.frames[k].wrist[s]) / dt;
-          const double v_before = glm::length(anim.frames[k].wrist[s] - anim.frames[k - 1].wrist[s]) / dt;
+          const double v_after =
+              glm::length(anim.frames[k + 1].wrist[s] - anim.frames[k].wrist[s]) / dt;
+          const double v_before =
+              glm::length(anim.frames[k].wrist[s] - anim.frames[k - 1].wrist[s]) / dt;
           peak = std::max(peak, std::abs(v_after - v_before) / dt);
         }
       }

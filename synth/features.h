@@ -11,20 +11,20 @@
 namespace gesturelab::synth {
 
 struct MotionFeatures {
-  int gesture_count = 0;              // gestures performed (OAC)
-  int stroke_count = 0;               // strokes incl. repetitions (REP)
-  int retractions = 0;                // times a hand returns to rest after a gesture (FLT)
-  double mean_wrist_distance = 0;     // m, wrist to solar plexus, mean over gesturing frames (SPC)
-  double elbow_lateral_offset = 0;    // m, elbow outwards of its shoulder, same frames (SPC)
-  double mean_stroke_duration = 0;    // s, per gesture (mean of its strokes), averaged (TMP)
-  double peak_wrist_speed = 0;        // m/s, over all frames, both wrists
-  double peak_acceleration = 0;       // m/s^2, mean over strokes of the peak rate of change of
-                                      // wrist speed within the stroke, hands it uses (PWR)
-  double mean_jerk = 0;               // m/s^3, mean magnitude of the third derivative (FLT)
-  double overshoot = 0;               // m, mean travel past the stroke-end position along the
-                                      // stroke direction during the post-stroke hold (its first
-                                      // 0.3 s) after each stroke end that is held (PWR)
-  double mean_hand_closure = 0;       // 0 open .. 1 fist, mean over gesturing frames (PWR)
+  int gesture_count = 0;            // gestures performed (OAC)
+  int stroke_count = 0;             // strokes incl. repetitions (REP)
+  int retractions = 0;              // times a hand returns to rest after a gesture (FLT)
+  double mean_wrist_distance = 0;   // m, wrist to solar plexus, mean over gesturing frames (SPC)
+  double elbow_lateral_offset = 0;  // m, elbow outwards of its shoulder, same frames (SPC)
+  double mean_stroke_duration = 0;  // s, per gesture (mean of its strokes), averaged (TMP)
+  double peak_wrist_speed = 0;      // m/s, over all frames, both wrists
+  double peak_acceleration = 0;     // m/s^2, mean over strokes of the peak rate of change of
+                                    // wrist speed within the stroke, hands it uses (PWR)
+  double mean_jerk = 0;             // m/s^3, mean magnitude of the third derivative (FLT)
+  double overshoot = 0;             // m, mean travel past the stroke-end position along the
+                                    // stroke direction during the post-stroke hold (its first
+                                    // 0.3 s) after each stroke end that is held (PWR)
+  double mean_hand_closure = 0;     // 0 open .. 1 fist, mean over gesturing frames (PWR)
 };
 
 MotionFeatures computeFeatures(const Animation& anim);

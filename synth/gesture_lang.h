@@ -5,12 +5,11 @@
 #pragma once
 
 #include <array>
+#include <glm/vec3.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <glm/vec3.hpp>
 
 #include "synth/error.h"
 
@@ -24,7 +23,7 @@ enum class FrameType {
   StrokeEnd,
   PostStrokeHold,
   Retraction,
-  Rest,    // a rest pose (lexicon rest files only)
+  Rest,  // a rest pose (lexicon rest files only)
 };
 std::string_view toString(FrameType t);
 // The inverse of toString(FrameType); nullopt for anything else (case-sensitive).

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <glm/geometric.hpp>
 
 namespace gesturelab::synth {
@@ -27,9 +26,12 @@ int affiliateWord(const Apml& apml, int tag_index) {
 
 std::array<bool, 2> handsUsed(Handedness h) {
   switch (h) {
-    case Handedness::Right: return {true, false};
-    case Handedness::Left: return {false, true};
-    case Handedness::Both: return {true, true};
+    case Handedness::Right:
+      return {true, false};
+    case Handedness::Left:
+      return {false, true};
+    case Handedness::Both:
+      return {true, true};
   }
   return {true, false};
 }
@@ -52,7 +54,7 @@ double retractThreshold(const AgentProfile& agent, double flt) {
 }
 
 double repetitionHorizon(const AgentProfile& agent, double rep) {
-  // §5.3 Repetition: rep widens or narrows the stroke-expansion lookahead (DESIGN.md).
+  // §5.3 Repetition: rep widens or narrows the stroke-expansion lookahead (docs/design.md).
   return agent.repetition_h0 * (1.0 + rep);
 }
 
@@ -93,16 +95,15 @@ GesturePlan planGestures(const Apml& apml, const SpeechTiming& speech, const Lex
     for (int s = 0; s < 2; ++s) {
       if (!g.uses[s]) continue;
       g.stroke_duration = std::max(g.stroke_duration, strokeDuration(g.keys[s], agent, expr));
-      g.nominal_stroke_duration = std::max(
-          g.nominal_stroke_duration,
-          strokeDuration(concretize(*proto, kSides[s], agent, nominal), agent, nominal));
+      g.nominal_stroke_duration =
+          std::max(g.nominal_stroke_duration,
+                   strokeDuration(concretize(*proto, kSides[s], agent, nominal), agent, nominal));
     }
     candidates.push_back(std::move(g));
   }
-  std::stable_sort(candidates.begin(), candidates.end(),
-                   [](const PlannedGesture& a, const PlannedGesture& b) {
-                     return a.stroke_end < b.stroke_end;
-                   });
+  std::stable_sort(
+      candidates.begin(), candidates.end(),
+      [](const PlannedGesture& a, const PlannedGesture& b) { return a.stroke_end < b.stroke_end; });
 
   // 2. Drop gestures that cannot be performed: a hand is busy until the previous stroke end
   // plus the minimal hold; the next stroke must start after it with a minimal preparation
@@ -120,8 +121,9 @@ GesturePlan planGestures(const Apml& apml, const SpeechTiming& speech, const Lex
     plan.gestures.push_back(std::move(g));
   }
 
-  const glm::dvec3 rest_target[2] = {concretize(lexicon.rest(), Side::Right, agent, expr, true).frames.at(0).target,
-                                     concretize(lexicon.rest(), Side::Left, agent, expr, true).frames.at(0).target};
+  const glm::dvec3 rest_target[2] = {
+      concretize(lexicon.rest(), Side::Right, agent, expr, true).frames.at(0).target,
+      concretize(lexicon.rest(), Side::Left, agent, expr, true).frames.at(0).target};
 
   // The next gesture that uses hand s after gesture i, or -1.
   auto nextOnHand = [&](int i, int s) {
@@ -149,7 +151,8 @@ GesturePlan planGestures(const Apml& apml, const SpeechTiming& speech, const Lex
         for (int s = 0; s < 2; ++s) {
           if (!g.uses[s]) continue;
           const RepeatTiming rt =
-              generic ? repeatTiming(concretize(*g.prototype, kSides[s], agent, nominal), f, agent, nominal)
+              generic ? repeatTiming(concretize(*g.prototype, kSides[s], agent, nominal), f, agent,
+                                     nominal)
                       : repeatTiming(g.keys[s], f, agent, expr);
           need = std::max(need, rt.stroke + rt.back);
         }
@@ -164,7 +167,8 @@ GesturePlan planGestures(const Apml& apml, const SpeechTiming& speech, const Lex
       while (i + 1 < static_cast<int>(plan.gestures.size())) {
         const PlannedGesture& b = plan.gestures[i + 1];
         const bool same_hands = (!b.uses[0] || g.uses[0]) && (!b.uses[1] || g.uses[1]);
-        if (!isBeat(*b.prototype) || !same_hands || b.stroke_end > g.stroke_end + plan.horizon + kEps)
+        if (!isBeat(*b.prototype) || !same_hands ||
+            b.stroke_end > g.stroke_end + plan.horizon + kEps)
           break;
         const double prev = superimposed.empty() ? g.stroke_end : superimposed.back().t;
         double amplitude = 0;
@@ -230,8 +234,8 @@ GesturePlan planGestures(const Apml& apml, const SpeechTiming& speech, const Lex
       if (j < 0) continue;
       const GestureKeys& k = g.keys[s];
       const double hold_end = last_end + agent.post_stroke_hold;
-      const double to_rest =
-          fittsTime(agent, fittsB(agent, expr.tmp), glm::length(k.frames.back().target - rest_target[s]));
+      const double to_rest = fittsTime(agent, fittsB(agent, expr.tmp),
+                                       glm::length(k.frames.back().target - rest_target[s]));
       const double pause = mustLeaveBy(j, s) - hold_end;
       g.retract[s] = pause >= plan.retract_threshold && pause >= to_rest;
     }

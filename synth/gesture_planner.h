@@ -26,13 +26,13 @@ struct PlannedGesture {
   int tag = -1;             // index into Apml::tags
   int affiliate_word = -1;  // index into speech words
   double intensity = 0.5;
-  double stroke_end = 0;    // seconds: onset of the affiliate's stressed vowel
-  std::vector<Repetition> repetitions;    // later strokes (stroke expansion), in time order
-  std::array<bool, 2> uses{false, false}; // [0] right, [1] left
-  std::array<bool, 2> retract{true, true};// per hand: retract to rest after this gesture
-  std::array<GestureKeys, 2> keys;        // concretized per hand (empty if unused)
-  double stroke_duration = 0;             // seconds (Fitts, with this setting's tmp and spc)
-  double nominal_stroke_duration = 0;     // seconds, with spc = tmp = 0 (used for selection)
+  double stroke_end = 0;                    // seconds: onset of the affiliate's stressed vowel
+  std::vector<Repetition> repetitions;      // later strokes (stroke expansion), in time order
+  std::array<bool, 2> uses{false, false};   // [0] right, [1] left
+  std::array<bool, 2> retract{true, true};  // per hand: retract to rest after this gesture
+  std::array<GestureKeys, 2> keys;          // concretized per hand (empty if unused)
+  double stroke_duration = 0;               // seconds (Fitts, with this setting's tmp and spc)
+  double nominal_stroke_duration = 0;       // seconds, with spc = tmp = 0 (used for selection)
 };
 
 // Planning constants shared by the GesturePlanner and the MotorPlanner.
@@ -49,7 +49,7 @@ struct GesturePlan {
 // superimposed on the gesture before them as a repetition of its stroke (§5.1, §5.3).
 bool isBeat(const GesturePrototype& proto);
 
-// DESIGN.md OAC filter: a tag is matched iff oac > 0 and intensity <= oac.
+// docs/design.md OAC filter: a tag is matched iff oac > 0 and intensity <= oac.
 bool passesActivation(const ApmlTag& tag, double oac);
 
 // §5.3 Fluidity: minimum pause (seconds) for retracting to rest; rises linearly with flt.

@@ -3,7 +3,7 @@
 // from the shoulder–wrist distance alone, and the remaining degree of freedom is the swivel
 // angle of the elbow on a circle around the shoulder–wrist axis).
 //
-// All positions are world coordinates in metres (DESIGN.md: +x the agent's left, +y up, +z
+// All positions are world coordinates in metres (docs/design.md: +x the agent's left, +y up, +z
 // towards the viewer); angles are radians.
 //
 // Swivel circle basis (our convention, documented in ik.h):
@@ -125,7 +125,7 @@ double swivelAngle(const ArmChain& chain, const glm::dvec3& elbow, const glm::dv
   return std::atan2(glm::dot(p, basis.v), glm::dot(p, basis.u));
 }
 
-// §5.3 Spatial Extent, elbow swivel (DESIGN.md "Elbow swivel": exactly the paper's formula,
+// §5.3 Spatial Extent, elbow swivel (docs/design.md "Elbow swivel": exactly the paper's formula,
 // theta measured from the elbow hanging straight down).
 double spcSwivel(double theta, double spc) {
   if (!std::isfinite(spc) || spc < -1.0 || spc > 1.0) {

@@ -2,9 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
-
 #include <glm/gtc/quaternion.hpp>
+#include <numbers>
 
 #include "synth/ik.h"
 #include "synth/tcb.h"

@@ -2,10 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
-
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
+#include <limits>
 
 #include "synth/gesture_planner.h"
 #include "synth/ik.h"
@@ -35,7 +34,7 @@ GestureKeys concretize(const GesturePrototype& proto, Side side, const AgentProf
                        const Expressivity& expr, bool rest) {
   GestureKeys keys;
   const FingerCurl fist = fingerCurl(HandSpec{HandForm::Fist, ThumbForm::Default, false});
-  // DESIGN.md PWR: the fist blend weight is max(0, pwr) for hand shapes not marked :fixed.
+  // docs/design.md PWR: the fist blend weight is max(0, pwr) for hand shapes not marked :fixed.
   const double fist_weight = rest ? 0.0 : std::max(0.0, expr.pwr);
   for (const KeyFrame& f : proto.frames) {
     const HandPose& hp = poseFor(f, side, proto);
@@ -45,8 +44,8 @@ GestureKeys concretize(const GesturePrototype& proto, Side side, const AgentProf
                            agent.body);
     const double theta = hp.swivel.value_or(agent.default_swivel);
     k.swivel = rest ? theta : spcSwivel(theta, expr.spc);  // §5.3, MotorPlanner stage
-    k.orientation = glm::quat_cast(handOrientation(side, directionVector(hp.wrist.finger_base, side),
-                                                   directionVector(hp.wrist.palm, side)));
+    k.orientation = glm::quat_cast(handOrientation(
+        side, directionVector(hp.wrist.finger_base, side), directionVector(hp.wrist.palm, side)));
     k.curl = fingerCurl(hp.hand);
     if (!hp.hand.fixed)
       for (int i = 0; i < 5; ++i) k.curl[i] += fist_weight * (fist[i] - k.curl[i]);
@@ -63,13 +62,13 @@ GestureKeys concretize(const GesturePrototype& proto, Side side, const AgentProf
 }
 
 double fittsB(const AgentProfile& agent, double tmp) {
-  // DESIGN.md: b = (1 - 0.2 tmp) 10^-1 (the paper's §5.3 sign flipped so that tmp = +1 speeds up
-  // strokes as §5.4 and the evaluation use it); 0.2 and 10^-1 are agent-profile values.
+  // docs/design.md: b = (1 - 0.2 tmp) 10^-1 (the paper's §5.3 sign flipped so that tmp = +1 speeds
+  // up strokes as §5.4 and the evaluation use it); 0.2 and 10^-1 are agent-profile values.
   return (1.0 - agent.tmp_gain * tmp) * agent.fitts_b0;
 }
 
 double fittsTime(const AgentProfile& agent, double b, double distance_m) {
-  // §5.3: T = a + b log2(||x_n - x_{n+1}|| + 1), distances in centimetres (DESIGN.md).
+  // §5.3: T = a + b log2(||x_n - x_{n+1}|| + 1), distances in centimetres (docs/design.md).
   return agent.fitts_a + b * std::log2(distance_m * 100.0 + 1.0);
 }
 
@@ -100,7 +99,8 @@ RepeatTiming repeatTiming(const GestureKeys& g, double amplitude, const AgentPro
   if (amplitude >= 1.0) return {strokeDuration(g, agent, expr), fittsTime(agent, b, chord)};
   // A partial repeat is a beat: its return belongs to it and is as quick as the stroke.
   const double d = amplitude * chord;
-  return {fittsTime(agent, b * agent.stroke_speedup, d), fittsTime(agent, b * agent.stroke_speedup, d)};
+  return {fittsTime(agent, b * agent.stroke_speedup, d),
+          fittsTime(agent, b * agent.stroke_speedup, d)};
 }
 
 MotorPlan buildMotorPlan(const GesturePlan& plan, const GesturePrototype& rest,
@@ -171,7 +171,7 @@ MotorPlan buildMotorPlan(const GesturePlan& plan, const GesturePrototype& rest,
       // the preparation keeps its minimal time (the stroke end stays on the accent).
       placeSpan(s, k, 0, k.stroke_begin, t_ps_used, std::max(t_ss, t_ps_used + kMinPreparation), b);
       phases.push_back({FrameType::Preparation, t_ps_used, mp.track[s].back().t});
-      // The stroke, ending exactly on the accent (DESIGN.md "Stroke sync").
+      // The stroke, ending exactly on the accent (docs/design.md "Stroke sync").
       const double stroke_start = mp.track[s].back().t;
       placeSpan(s, k, k.stroke_begin + 1, k.stroke_end, stroke_start, g.stroke_end, b_stroke);
       phases.push_back({FrameType::Stroke, stroke_start, g.stroke_end});
@@ -211,7 +211,10 @@ MotorPlan buildMotorPlan(const GesturePlan& plan, const GesturePrototype& rest,
       const int last_frame = static_cast<int>(k.frames.size()) - 1;
       int first_retraction = last_frame + 1;
       for (int f = k.stroke_end + 1; f <= last_frame; ++f)
-        if (k.frames[f].type == FrameType::Retraction) { first_retraction = f; break; }
+        if (k.frames[f].type == FrameType::Retraction) {
+          first_retraction = f;
+          break;
+        }
       double hold_end = last_se + agent.post_stroke_hold;
       int next = -1;
       for (int j = i + 1; j < n && next < 0; ++j)

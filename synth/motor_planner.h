@@ -1,12 +1,11 @@
 // MotorPlanner (§4, §5.3): concretizes abstract gestures — key-pose wrist targets in the
 // spc-scaled McNeill space, elbow swivel, wrist orientation, hand shape — and times them with
-// Fitts' law so that the stroke ends on the accent (DESIGN.md "TMP timing", "Stroke sync").
+// Fitts' law so that the stroke ends on the accent (docs/design.md "TMP timing", "Stroke sync").
 #pragma once
-
-#include <vector>
 
 #include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
+#include <vector>
 
 #include "synth/agent.h"
 #include "synth/animation.h"
@@ -21,11 +20,11 @@ struct GesturePlan;
 // One hand's key pose, concrete.
 struct KeyPose {
   FrameType type = FrameType::Stroke;
-  glm::dvec3 target{0.0};       // wrist target, world, metres (after spc scaling)
-  double swivel = 0;            // radians (after the spc swivel formula)
+  glm::dvec3 target{0.0};              // wrist target, world, metres (after spc scaling)
+  double swivel = 0;                   // radians (after the spc swivel formula)
   glm::dquat orientation{1, 0, 0, 0};  // hand world orientation (rest frame -> world)
-  FingerCurl curl{};            // after the power fist blend
-  bool noise = false;           // ADDNOISE
+  FingerCurl curl{};                   // after the power fist blend
+  bool noise = false;                  // ADDNOISE
 };
 
 // A prototype concretized for one hand: one KeyPose per prototype frame.
@@ -38,7 +37,7 @@ struct GestureKeys {
 GestureKeys concretize(const GesturePrototype& proto, Side side, const AgentProfile& agent,
                        const Expressivity& expr, bool rest = false);
 
-// §5.3 Temporal Extent (DESIGN.md): T = a + b log2(d_cm + 1) with d in centimetres and
+// §5.3 Temporal Extent (docs/design.md): T = a + b log2(d_cm + 1) with d in centimetres and
 // b = (1 - tmp_gain * tmp) * b0, so that positive tmp is faster.
 double fittsB(const AgentProfile& agent, double tmp);
 double fittsTime(const AgentProfile& agent, double b, double distance_m);

@@ -8,7 +8,8 @@ namespace {
 // body, XEP at the extreme periphery, XOppC across the midline. Vertical: from YLowerEP (below
 // the hips) to YUpperEP (above the head). Frontal: distance in front of the solar plexus.
 constexpr double kX[] = {/*EP*/ 0.52, /*P*/ 0.34, /*C*/ 0.14, /*CC*/ 0.0, /*OppC*/ -0.14};
-constexpr double kY[] = {/*UpperEP*/ 0.44, /*UpperP*/ 0.30, /*UpperC*/ 0.16, /*CC*/ 0.0,
+constexpr double kY[] = {/*UpperEP*/ 0.44, /*UpperP*/ 0.30,  /*UpperC*/ 0.16,
+                         /*CC*/ 0.0,
                          /*LowerC*/ -0.10, /*LowerP*/ -0.22, /*LowerEP*/ -0.34};
 constexpr double kZ[] = {/*Near*/ 0.10, /*Middle*/ 0.18, /*Far*/ 0.28};
 
@@ -42,12 +43,18 @@ glm::dvec3 handToWorld(const glm::dvec3& rel, Side side, const BodyDimensions& b
 glm::dvec3 directionVector(Direction d, Side side) {
   const double outwards = side == Side::Right ? -1.0 : 1.0;
   switch (d) {
-    case Direction::Up: return {0, 1, 0};
-    case Direction::Down: return {0, -1, 0};
-    case Direction::Inwards: return {-outwards, 0, 0};
-    case Direction::Outwards: return {outwards, 0, 0};
-    case Direction::Away: return {0, 0, 1};
-    case Direction::Towards: return {0, 0, -1};
+    case Direction::Up:
+      return {0, 1, 0};
+    case Direction::Down:
+      return {0, -1, 0};
+    case Direction::Inwards:
+      return {-outwards, 0, 0};
+    case Direction::Outwards:
+      return {outwards, 0, 0};
+    case Direction::Away:
+      return {0, 0, 1};
+    case Direction::Towards:
+      return {0, 0, -1};
   }
   return {0, 0, 1};
 }

@@ -14,14 +14,14 @@ namespace gesturelab::synth {
 // x towards the hand's own side, y up, z forwards (towards the listener).
 glm::dvec3 sectorCentre(SectorX x, SectorY y, SectorZ z);
 
-// §5.3 Spatial Extent (DESIGN.md: the diagonal form of the paper's homogeneous matrix):
+// §5.3 Spatial Extent (docs/design.md: the diagonal form of the paper's homogeneous matrix):
 // p' = (p.x (1 + spc h), p.y (1 + spc v), p.z (1 + spc f)) about the solar plexus, where h, v, f
 // are the agent's spc_horiz/vert/front factors; axes marked :fixed are not scaled. Explicit
 // POSITION points are scaled likewise unless `scale_explicit` is false (rest poses).
 glm::dvec3 armTargetRelative(const ArmSpec& arm, const AgentProfile& agent, double spc,
                              bool scale_explicit = true);
 
-// The solar plexus in world coordinates (DESIGN.md world frame).
+// The solar plexus in world coordinates (docs/design.md world frame).
 glm::dvec3 solarPlexus(const BodyDimensions& body);
 
 // Hand-relative point (x towards the hand's side) to world coordinates.

@@ -1,6 +1,6 @@
 // The agent's skeleton, forward kinematics, ZXY Euler angles and the arm/hand pose setters.
 //
-// Frames: every joint's rest orientation is the world frame (DESIGN.md: metres, +x the agent's
+// Frames: every joint's rest orientation is the world frame (docs/design.md: metres, +x the agent's
 // left, +y up, +z towards the viewer), so a joint's local rotation is expressed in the rest axes
 // and `Joint::offset` is both the rest offset in world axes and in the parent's local frame.
 // Forward kinematics: world_rot[child] = world_rot[parent] * local[child],

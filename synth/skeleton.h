@@ -1,13 +1,12 @@
 // The agent's joint hierarchy (BVH-friendly names, MPEG-4 BAP mapping) and forward kinematics.
-// World frame (DESIGN.md): metres, origin on the floor between the feet, +x the agent's left,
+// World frame (docs/design.md): metres, origin on the floor between the feet, +x the agent's left,
 // +y up, +z towards the viewer. Rest pose: standing, arms hanging, palms facing the thighs.
 #pragma once
 
-#include <string>
-#include <vector>
-
 #include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
+#include <string>
+#include <vector>
 
 #include "synth/agent.h"
 #include "synth/gesture_lang.h"
@@ -15,16 +14,16 @@
 namespace gesturelab::synth {
 
 struct Joint {
-  std::string name;       // "pelvis", "spine", "chest", "neck", "head", "r_clavicle", "r_shoulder",
-                          // "r_elbow", "r_wrist", "r_index1".."r_index3", ... (l_ likewise)
-  int parent = -1;        // index into Skeleton::joints; -1 for the root
-  glm::dvec3 offset{0.0}; // rest-pose offset from the parent joint, metres, world axes
-  glm::dvec3 end_site{0.0}; // for leaves: offset of the end site (head top, fingertip)
-  std::string bap;        // MPEG-4 BAP joint name this joint maps to (e.g. "r_shoulder"), or ""
+  std::string name;  // "pelvis", "spine", "chest", "neck", "head", "r_clavicle", "r_shoulder",
+                     // "r_elbow", "r_wrist", "r_index1".."r_index3", ... (l_ likewise)
+  int parent = -1;   // index into Skeleton::joints; -1 for the root
+  glm::dvec3 offset{0.0};    // rest-pose offset from the parent joint, metres, world axes
+  glm::dvec3 end_site{0.0};  // for leaves: offset of the end site (head top, fingertip)
+  std::string bap;           // MPEG-4 BAP joint name this joint maps to (e.g. "r_shoulder"), or ""
 };
 
 struct Skeleton {
-  std::vector<Joint> joints;  // parents before children
+  std::vector<Joint> joints;                // parents before children
   int find(const std::string& name) const;  // -1 if absent
   static Skeleton build(const BodyDimensions& body);
 };

@@ -4,7 +4,7 @@
 // timing of words, syllables and phonemes that the gesture planner synchronises with. We use
 // flite 2.2 (Black & Lenzo, CMU), Festival's small embeddable sibling with the same utterance
 // structure (relations Token, Word, SylStructure, Segment), and its US English voice cmu_us_slt
-// (16 kHz). DESIGN.md "Stroke sync": a stroke ends on the onset of the stressed vowel of the
+// (16 kHz). docs/design.md "Stroke sync": a stroke ends on the onset of the stressed vowel of the
 // accented word; SpokenWord::stress_time is that point.
 //
 // Alignment of flite's words back to the APML tokens:
@@ -30,6 +30,8 @@
 // ("'ll" -> "l") has its vowel onset at its start.
 #include "synth/speech.h"
 
+#include <flite/flite.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cstdlib>
@@ -37,8 +39,6 @@
 #include <memory>
 #include <mutex>
 #include <unordered_map>
-
-#include <flite/flite.h>
 
 #include "synth/error.h"
 #include "synth/export.h"
@@ -96,16 +96,17 @@ struct Piece {
 // the current piece (after what was already matched there) or in one of the next few pieces goes
 // there; one found nowhere (e.g. "forty" for "42") stays in the current piece unless that piece
 // is already completely matched, in which case it starts the next one.
-std::vector<int> greedyAlign(const std::vector<std::string>& names, const std::vector<Piece>& pieces) {
+std::vector<int> greedyAlign(const std::vector<std::string>& names,
+                             const std::vector<Piece>& pieces) {
   constexpr size_t kLookahead = 4;
   std::vector<std::string> norm;
   norm.reserve(pieces.size());
   for (const Piece& p : pieces) norm.push_back(normalise(p.text));
   std::vector<int> out;
   out.reserve(names.size());
-  size_t cur = 0;      // current piece
-  size_t offset = 0;   // characters of norm[cur] already matched
-  bool used = false;   // something was aligned to the current piece
+  size_t cur = 0;     // current piece
+  size_t offset = 0;  // characters of norm[cur] already matched
+  bool used = false;  // something was aligned to the current piece
   for (const std::string& name : names) {
     const std::string n = normalise(name);
     bool matched = false;
@@ -186,7 +187,10 @@ std::vector<int> alignWords(cst_utterance* utt, const std::vector<cst_item*>& fl
       bool ok = true;
       for (const cst_item* tok : parents) {
         const auto it = map.find(tok);
-        if (it == map.end()) { ok = false; break; }
+        if (it == map.end()) {
+          ok = false;
+          break;
+        }
         out.push_back(it->second);
       }
       if (ok) return out;
@@ -206,7 +210,10 @@ std::vector<int> alignWords(cst_utterance* utt, const std::vector<cst_item*>& fl
     bool ok = true;
     for (const cst_item* tok : parents) {
       const auto it = map2.find(tok);
-      if (it == map2.end()) { ok = false; break; }
+      if (it == map2.end()) {
+        ok = false;
+        break;
+      }
       out.push_back(it->second);
     }
     if (ok) return out;
@@ -303,13 +310,13 @@ SpeechTiming synthesizeSpeech(const std::vector<std::string>& words, const Speec
         }
         if (!any) continue;
         if (!vowel) sy.vowel_onset = sy.start;
-        out.words[static_cast<size_t>(wi)].syllables.push_back(static_cast<int>(out.syllables.size()));
+        out.words[static_cast<size_t>(wi)].syllables.push_back(
+            static_cast<int>(out.syllables.size()));
         out.syllables.push_back(sy);
       }
     }
 
-    if (out.syllables.empty())
-      throw SynthError("speech: nothing speakable in \"" + text + "\"");
+    if (out.syllables.empty()) throw SynthError("speech: nothing speakable in \"" + text + "\"");
 
     out.duration = out.phones.empty() ? 0.0 : out.phones.back().end;
 
@@ -349,7 +356,8 @@ void writeWav(const SpeechTiming& speech, const std::string& path) {
   if (speech.samples.empty())
     throw SynthError(SourceLocation{path, 0, 0}, "no audio to write (synthesise with audio on)");
   if (speech.sample_rate <= 0)
-    throw SynthError(SourceLocation{path, 0, 0}, "invalid sample rate " + std::to_string(speech.sample_rate));
+    throw SynthError(SourceLocation{path, 0, 0},
+                     "invalid sample rate " + std::to_string(speech.sample_rate));
   const uint64_t dataBytes = 2ULL * speech.samples.size();
   if (dataBytes > 0xFFFFFFFFULL - 36)
     throw SynthError(SourceLocation{path, 0, 0}, "audio too long for a WAV file");

@@ -12,7 +12,7 @@ struct Phone {
   std::string name;  // flite phone name ("ay", "pau", ...)
   double start = 0;  // seconds from the start of the utterance
   double end = 0;
-  int word = -1;     // index into SpeechTiming::words; -1 for pauses
+  int word = -1;  // index into SpeechTiming::words; -1 for pauses
 };
 
 struct Syllable {
@@ -23,11 +23,11 @@ struct Syllable {
 };
 
 struct SpokenWord {
-  std::string text;           // the APML word this entry aligns to (one entry per APML word)
-  double start = 0, end = 0;  // seconds; a word that produced no speech has start == end
-  std::vector<int> syllables; // indices into SpeechTiming::syllables, in order
+  std::string text;            // the APML word this entry aligns to (one entry per APML word)
+  double start = 0, end = 0;   // seconds; a word that produced no speech has start == end
+  std::vector<int> syllables;  // indices into SpeechTiming::syllables, in order
   // Onset of the vowel of the word's primary-stressed syllable (first syllable if none is
-  // stressed); the DESIGN.md stroke-synchronisation point. Equals start for silent words.
+  // stressed); the docs/design.md stroke-synchronisation point. Equals start for silent words.
   double stress_time = 0;
 };
 
@@ -35,9 +35,9 @@ struct SpeechTiming {
   std::vector<SpokenWord> words;  // exactly one per input word, same order
   std::vector<Syllable> syllables;
   std::vector<Phone> phones;
-  double duration = 0;            // seconds
+  double duration = 0;  // seconds
   int sample_rate = 16000;
-  std::vector<int16_t> samples;   // mono PCM; empty unless audio was requested
+  std::vector<int16_t> samples;  // mono PCM; empty unless audio was requested
 };
 
 struct SpeechOptions {
@@ -48,7 +48,8 @@ struct SpeechOptions {
 // contractions ("that's", "thats"), numbers ("42" -> "forty two") and case are handled so that
 // every input word gets the span of the speech it produced. Deterministic.
 // Throws SynthError if there is no word to speak.
-SpeechTiming synthesizeSpeech(const std::vector<std::string>& words, const SpeechOptions& options = {});
+SpeechTiming synthesizeSpeech(const std::vector<std::string>& words,
+                              const SpeechOptions& options = {});
 
 // Writes 16-bit PCM mono WAV. Throws SynthError on I/O failure (no partial file under `path`).
 void writeWav(const SpeechTiming& speech, const std::string& path);

@@ -2,9 +2,8 @@
 // §5.3 uses them for the wrist position: continuity = flt, tension = bias = pwr.
 #pragma once
 
-#include <vector>
-
 #include <glm/vec3.hpp>
+#include <vector>
 
 namespace gesturelab::synth {
 

@@ -58,3 +58,8 @@ if(benchmark_FOUND)
                         benchmark::benchmark gesturelab::options)
   set_target_properties(gesturelab_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 endif()
+
+# The repository stands on its own: no tracked file points outside it or to issue numbers.
+add_test(NAME standalone COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/repo/standalone_test.sh
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(standalone PROPERTIES LABELS repo)

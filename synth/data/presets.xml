@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
-  Expressivity presets (paper §5.4, "Aggregating Parameters"; DESIGN.md, "Presets").
+  Expressivity presets (paper §5.4, "Aggregating Parameters"; docs/design.md, "Presets").
 
   Format: one <preset name=".." description=".."> per preset, with one element per dimension it
   sets (<oac>, <spc>, <tmp>, <flt>, <pwr>, <rep>) holding a number in that dimension's range
@@ -17,7 +17,7 @@
     abrupt: exactly §5.4. Overall Activation and Spatial Extent "were disregarded (and thus left
     to the value 0) since abruptness is less apparent in the quantity of gestures or the amount of
     space". They are NOT set here, so they keep the agent's values: in this project oac = 0
-    would mean no gestures at all (DESIGN.md, OAC filter), and spc = 0 is the generic agent's
+    would mean no gestures at all (docs/design.md, OAC filter), and spc = 0 is the generic agent's
     value anyway. tmp = 1 speeds up the meaning-carrying strokes; flt = -1 gives jerky,
     discontinuous velocity profiles and retracts the arms between gestures; pwr = 1 forces a fist
     for beats and rapid acceleration; rep = -1 because rhythmic repetition counteracts abruptness.

@@ -1,11 +1,10 @@
-// Render and encode benchmarks (issue 3: end-to-end >= 150 frames/s at 640x480, wall time at most
-// 1.5x ffmpeg's on the same raw frames, peak memory < 300 MB). The whole-command comparison with
-// ffmpeg is tests/bench/render_vs_ffmpeg.sh (./lab bench runs both); these time the stages.
+// Render and encode benchmarks (the targets: end-to-end >= 150 frames/s at 640x480, wall time at
+// most 1.5x ffmpeg's on the same raw frames, peak memory < 300 MB). The whole-command comparison
+// with ffmpeg is tests/bench/render_vs_ffmpeg.sh (./lab bench runs both); these time the stages.
 // Run: ./lab bench --benchmark_filter='Render|Encode|Yuv|Setup'
+#include <benchmark/benchmark.h>
 #include <sys/resource.h>
 #include <unistd.h>
-
-#include <benchmark/benchmark.h>
 
 #include <cstdio>
 #include <string>
@@ -77,8 +76,15 @@ void BM_RenderFrames(benchmark::State& state) {
   }
   setFramesPerSecond(state, anim.frames.size());
 }
-BENCHMARK(BM_RenderFrames)->Args({4, 1})->Args({4, 0})->Args({0, 1})->Args({0, 0})
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly();
+BENCHMARK(BM_RenderFrames)
+    ->Args({4, 1})
+    ->Args({4, 0})
+    ->Args({0, 1})
+    ->Args({0, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Repetitions(5)
+    ->ReportAggregatesOnly();
 
 // A renderer made and its first frame drawn (context, shaders compiled at the first draw).
 void BM_RendererSetup(benchmark::State& state) {
@@ -89,7 +95,10 @@ void BM_RendererSetup(benchmark::State& state) {
     renderer.render(anim.frames[0], 0.0, img);
   }
 }
-BENCHMARK(BM_RendererSetup)->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(3)
+BENCHMARK(BM_RendererSetup)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Repetitions(3)
     ->ReportAggregatesOnly();
 
 // Mp4Writer alone on 50 pre-rendered frames, repeated to the utterance's frame count.
@@ -108,13 +117,17 @@ void BM_EncodeFrames(benchmark::State& state) {
   for (auto _ : state) {
     render::Mp4Writer writer(path, render::EncodeOptions{}, true);
     writer.writeAudio(anim.speech.samples, anim.speech.sample_rate);
-    for (std::size_t k = 0; k < anim.frames.size(); ++k) writer.writeVideoFrame(frames[k % frames.size()]);
+    for (std::size_t k = 0; k < anim.frames.size(); ++k)
+      writer.writeVideoFrame(frames[k % frames.size()]);
     writer.finish();
   }
   std::remove(path.c_str());
   setFramesPerSecond(state, anim.frames.size());
 }
-BENCHMARK(BM_EncodeFrames)->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(5)
+BENCHMARK(BM_EncodeFrames)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Repetitions(5)
     ->ReportAggregatesOnly();
 
 // The writer opened (x264 and AAC set up) and the whole speech AAC-encoded.
@@ -126,7 +139,10 @@ void BM_WriterSetup(benchmark::State& state) {
     writer.writeAudio(anim.speech.samples, anim.speech.sample_rate);
   }
 }
-BENCHMARK(BM_WriterSetup)->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(3)
+BENCHMARK(BM_WriterSetup)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Repetitions(3)
     ->ReportAggregatesOnly();
 
 // renderClip: render thread + encoder, the synthesized animation given.
@@ -139,7 +155,10 @@ void BM_RenderClip(benchmark::State& state) {
   setFramesPerSecond(state, anim.frames.size());
   state.counters["peak_rss_MB"] = peakRssMb();
 }
-BENCHMARK(BM_RenderClip)->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(5)
+BENCHMARK(BM_RenderClip)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Repetitions(5)
     ->ReportAggregatesOnly();
 
 // One 640x480 rendered frame to yuv420p: render/yuv.h against swscale (what it replaced).
@@ -168,7 +187,10 @@ void BM_SwscaleRgbaToYuv420(benchmark::State& state) {
   }
   sws_freeContext(sws);
 }
-BENCHMARK(BM_SwscaleRgbaToYuv420)->Arg(SWS_BICUBIC)->Arg(SWS_FAST_BILINEAR)->Arg(SWS_POINT)
+BENCHMARK(BM_SwscaleRgbaToYuv420)
+    ->Arg(SWS_BICUBIC)
+    ->Arg(SWS_FAST_BILINEAR)
+    ->Arg(SWS_POINT)
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Whole-command timing for issue 3: `gesturelab render` (APML -> MP4: synthesis, flite, render,
+# Whole-command timing (target: at most 1.5x ffmpeg): `gesturelab render` (APML -> MP4: synthesis, flite, render,
 # encode) against `ffmpeg` encoding the same raw RGBA frames with the same codec settings
 # (libx264 veryfast crf 23 yuv420p, 640x480, 25 fps), alternated in one run; medians of RUNS.
 # Targets: gesturelab >= 150 frames/s, wall time <= 1.5x ffmpeg's, peak memory < 300 MB.

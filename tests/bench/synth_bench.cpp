@@ -1,8 +1,7 @@
-// Synthesis benchmarks (issue: the whole Gurley Brown utterance without speech < 5 ms, with
+// Synthesis benchmarks (targets: the whole Gurley Brown utterance without speech < 5 ms, with
 // flite < 300 ms, peak memory < 100 MB). Run: ./lab bench
-#include <sys/resource.h>
-
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
 #include "synth/agent.h"
 #include "synth/apml.h"
@@ -37,11 +36,16 @@ void BM_SynthesizeWithoutSpeech(benchmark::State& state) {
   const Fixture& f = fixture();
   Expressivity e = f.agent.defaults;
   e.oac = 1.0;
-  for (auto _ : state) benchmark::DoNotOptimize(synthesize(f.apml, f.speech, f.lexicon, f.agent, e));
-  state.counters["frames"] = static_cast<double>(synthesize(f.apml, f.speech, f.lexicon, f.agent, e).frames.size());
+  for (auto _ : state)
+    benchmark::DoNotOptimize(synthesize(f.apml, f.speech, f.lexicon, f.agent, e));
+  state.counters["frames"] =
+      static_cast<double>(synthesize(f.apml, f.speech, f.lexicon, f.agent, e).frames.size());
   state.counters["peak_rss_MB"] = peakRssMb();
 }
-BENCHMARK(BM_SynthesizeWithoutSpeech)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly();
+BENCHMARK(BM_SynthesizeWithoutSpeech)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly();
 
 void BM_SynthesizeWithFlite(benchmark::State& state) {
   const Fixture& f = fixture();
@@ -53,11 +57,15 @@ void BM_SynthesizeWithFlite(benchmark::State& state) {
   }
   state.counters["peak_rss_MB"] = peakRssMb();
 }
-BENCHMARK(BM_SynthesizeWithFlite)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly();
+BENCHMARK(BM_SynthesizeWithFlite)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly();
 
 void BM_Speech(benchmark::State& state) {
   const Fixture& f = fixture();
-  for (auto _ : state) benchmark::DoNotOptimize(synthesizeSpeech(f.apml.words, SpeechOptions{true}));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(synthesizeSpeech(f.apml.words, SpeechOptions{true}));
 }
 BENCHMARK(BM_Speech)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly();
 

@@ -113,7 +113,7 @@ TEST(ClipTest, FramesInFlightAreBounded) {
 
 TEST(ClipTest, QueueHoldsAboutThirtyTwoMegabytesOfFrames) {
   EXPECT_EQ(frameQueueCapacity(640, 480), 24u);
-  EXPECT_EQ(frameQueueCapacity(1280, 960), 8u);   // a ranked grid of 640x480 cells
+  EXPECT_EQ(frameQueueCapacity(1280, 960), 8u);  // a ranked grid of 640x480 cells
   EXPECT_EQ(frameQueueCapacity(1280, 720), 9u);
   EXPECT_EQ(frameQueueCapacity(16, 16), 24u);
 }
@@ -316,7 +316,8 @@ TEST(ClipTest, RendererPreparedDuringSynthesisGivesTheSameFrames) {
   body.upper_arm = 0.33;
   body.forearm = 0.29;
   tall.skeleton = synth::Skeleton::build(body);
-  for (const synth::Animation* anim : {&fig2WithSpeech(), static_cast<const synth::Animation*>(&tall)}) {
+  for (const synth::Animation* anim :
+       {&fig2WithSpeech(), static_cast<const synth::Animation*>(&tall)}) {
     ClipOptions o;
     o.encode.width = 320;
     o.encode.height = 240;

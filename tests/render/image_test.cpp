@@ -1,4 +1,6 @@
 // PNG stills, resizing and contact sheets.
+#include "render/image.h"
+
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -10,7 +12,6 @@
 #include <vector>
 
 #include "render/error.h"
-#include "render/image.h"
 
 namespace gesturelab::render {
 namespace {
@@ -22,15 +23,16 @@ class ImageTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("gesturelab_image_test_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    dir_ = fs::temp_directory_path() / ("gesturelab_image_test_" + std::string(info->name()) + "_" +
+                                        std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
   std::vector<std::string> listing() const {
     std::vector<std::string> names;
-    for (const auto& e : fs::directory_iterator(dir_)) names.push_back(e.path().filename().string());
+    for (const auto& e : fs::directory_iterator(dir_))
+      names.push_back(e.path().filename().string());
     return names;
   }
   fs::path dir_;
@@ -192,8 +194,10 @@ TEST(ContactSheetTest, PlacesDownscaledStillsOnGrey) {
   ASSERT_EQ(sheet.rgba.size(), static_cast<std::size_t>(L.width) * L.height * 4);
   for (std::size_t i = 0; i < stills.size(); ++i) {
     const PixelRect& c = L.cells[i];
-    for (const auto& [x, y] : std::vector<std::pair<int, int>>{
-             {c.x, c.y}, {c.x + c.width - 1, c.y + c.height - 1}, {c.x + c.width / 2, c.y + c.height / 2}}) {
+    for (const auto& [x, y] :
+         std::vector<std::pair<int, int>>{{c.x, c.y},
+                                          {c.x + c.width - 1, c.y + c.height - 1},
+                                          {c.x + c.width / 2, c.y + c.height / 2}}) {
       EXPECT_EQ(std::vector<std::uint8_t>(pixel(sheet, x, y), pixel(sheet, x, y) + 4),
                 std::vector<std::uint8_t>(pixel(stills[i], 0, 0), pixel(stills[i], 0, 0) + 4))
           << "still " << i << " at " << x << "," << y;

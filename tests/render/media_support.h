@@ -330,7 +330,7 @@ inline std::string fileText(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-// The checks every produced MP4 must pass (issue "Must show"): one H.264 yuv420p stream at
+// The checks every produced MP4 must pass: one H.264 yuv420p stream at
 // `fps`, frame count, pts 0..n-1, container duration; with audio: one AAC stream at 48 kHz
 // starting at 0 (within one AAC frame) lasting `audio_seconds` (within one video frame); the
 // index before the media data; ffprobe accepts it.

@@ -1,10 +1,13 @@
 // The offscreen body renderer and its mannequin: geometry invariants, camera conventions, and
 // what a rendered frame must show (flat-colour test mode: every material one exact colour, wrist
 // markers drawn over everything).
+#include "render/renderer.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <glm/geometric.hpp>
 #include <limits>
 #include <map>
 #include <memory>
@@ -13,12 +16,9 @@
 #include <utility>
 #include <vector>
 
-#include <glm/geometric.hpp>
-
 #include "render/error.h"
 #include "render/image.h"
 #include "render/mesh.h"
-#include "render/renderer.h"
 #include "synth/animation.h"
 #include "synth/skeleton.h"
 #include "tests/synth/test_support.h"
@@ -78,7 +78,8 @@ Blob findColour(const Image& img, const Rgb& c) {
 int countDifferentPixels(const Image& a, const Image& b) {
   int n = 0;
   for (std::size_t i = 0; i < a.rgba.size(); i += 4) {
-    if (a.rgba[i] != b.rgba[i] || a.rgba[i + 1] != b.rgba[i + 1] || a.rgba[i + 2] != b.rgba[i + 2]) {
+    if (a.rgba[i] != b.rgba[i] || a.rgba[i + 1] != b.rgba[i + 1] ||
+        a.rgba[i + 2] != b.rgba[i + 2]) {
       ++n;
     }
   }
@@ -110,8 +111,8 @@ AnimationFrame armsSpreadFrame(const synth::Skeleton& skel) {
   const std::vector<glm::dvec3> rest = synth::forwardKinematics(skel, pose);
   for (const synth::Side side : {synth::Side::Right, synth::Side::Left}) {
     const double sx = side == synth::Side::Right ? -1.0 : 1.0;
-    const glm::dvec3 shoulder =
-        rest[static_cast<std::size_t>(skel.find(side == synth::Side::Right ? "r_shoulder" : "l_shoulder"))];
+    const glm::dvec3 shoulder = rest[static_cast<std::size_t>(
+        skel.find(side == synth::Side::Right ? "r_shoulder" : "l_shoulder"))];
     const glm::dvec3 out = glm::normalize(glm::dvec3(sx, 0.25, 0.2));
     const glm::dvec3 elbow = shoulder + 0.29 * glm::normalize(out + glm::dvec3(0, -0.15, 0));
     const glm::dvec3 wrist = elbow + 0.26 * out;
@@ -218,7 +219,8 @@ TEST(MannequinTest, PartsAreClosedSmoothAndWoundOutwards) {
     for (std::size_t t = 0; t < p.indices.size(); t += 3) {
       const std::uint32_t a = p.indices[t], b = p.indices[t + 1], c = p.indices[t + 2];
       ASSERT_LT(std::max({a, b, c}), p.positions.size());
-      const glm::vec3 face = glm::cross(p.positions[b] - p.positions[a], p.positions[c] - p.positions[a]);
+      const glm::vec3 face =
+          glm::cross(p.positions[b] - p.positions[a], p.positions[c] - p.positions[a]);
       if (glm::dot(face, p.normals[a] + p.normals[b] + p.normals[c]) < 0) ++inward;
       ++edges[{a, b}];
       ++edges[{b, c}];
@@ -250,7 +252,8 @@ TEST_F(RendererTest, ProjectFollowsTheImageConventions) {
   EXPECT_GT(flat_->project({0.3, kCameraHeight, 0.0}).x, c.x + 10);
   EXPECT_LT(flat_->project({0.0, kCameraHeight + 0.3, 0.0}).y, c.y - 10);
   // Nearer points look larger.
-  EXPECT_GT(flat_->project({0.3, kCameraHeight, 0.3}).x, flat_->project({0.3, kCameraHeight, 0.0}).x);
+  EXPECT_GT(flat_->project({0.3, kCameraHeight, 0.3}).x,
+            flat_->project({0.3, kCameraHeight, 0.0}).x);
 }
 
 TEST(RendererCameraTest, ExtremePeripheryStaysInFrame) {
@@ -297,7 +300,8 @@ TEST_F(RendererTest, ImageHasTheRequestedSizeAndBackgroundCorners) {
   for (const Image* im : {&img, &s, &lit}) {
     for (const auto& [x, y] : std::vector<std::pair<int, int>>{
              {0, 0}, {im->width - 1, 0}, {0, im->height - 1}, {im->width - 1, im->height - 1}}) {
-      EXPECT_TRUE(isColour(*im, x, y, im == &lit ? kLitBackground : kFlatBackground)) << x << "," << y;
+      EXPECT_TRUE(isColour(*im, x, y, im == &lit ? kLitBackground : kFlatBackground))
+          << x << "," << y;
       EXPECT_EQ(im->rgba[(static_cast<std::size_t>(y) * im->width + x) * 4 + 3], 255);
     }
   }
@@ -317,7 +321,8 @@ TEST_F(RendererTest, RenderedWristLandsOnTheProjectedJsonWrist) {
       const glm::dvec2 p0 = flat_->project(f.wrist[0]), p1 = flat_->project(f.wrist[1]);
       ASSERT_GT(glm::length(p0 - p1), 20.0) << "markers would overlap; pick other frames";
       for (int s = 0; s < 2; ++s) {
-        SCOPED_TRACE(std::string(key) + " frame " + std::to_string(i) + " side " + std::to_string(s));
+        SCOPED_TRACE(std::string(key) + " frame " + std::to_string(i) + " side " +
+                     std::to_string(s));
         const glm::dvec2 expected = s == 0 ? p0 : p1;
         const Blob b = findColour(img, markerColour(s));
         ASSERT_GT(b.count, 12) << "wrist marker not found";
@@ -353,7 +358,8 @@ TEST_F(RendererTest, SpatialExtentMovesTheGesturingHandAtTheStrokeEnd) {
   // The right (gesturing) hand moves by what the animation says, and visibly.
   const Blob ra = findColour(a, markerColour(0)), rb = findColour(b, markerColour(0));
   const glm::dvec2 moved = rb.centroid - ra.centroid;
-  const glm::dvec2 expected = flat_->project(w.frames[k].wrist[0]) - flat_->project(n.frames[k].wrist[0]);
+  const glm::dvec2 expected =
+      flat_->project(w.frames[k].wrist[0]) - flat_->project(n.frames[k].wrist[0]);
   EXPECT_GT(glm::length(moved), 5.0);
   EXPECT_LE(glm::length(moved - expected), 2.0);
   // The left hand rests in both.
@@ -370,11 +376,14 @@ TEST_F(RendererTest, PowerClosesTheHandIntoAFist) {
   ASSERT_GT(fist.frames[k].hand_closure[0], 0.8);
   const std::vector<bool> mo = handMask(renderFlat(open.frames[k]), 0);
   const std::vector<bool> mf = handMask(renderFlat(fist.frames[k]), 0);
-  const auto count = [](const std::vector<bool>& m) { return std::count(m.begin(), m.end(), true); };
+  const auto count = [](const std::vector<bool>& m) {
+    return std::count(m.begin(), m.end(), true);
+  };
   std::size_t differ = 0;
   for (std::size_t i = 0; i < mo.size(); ++i) differ += mo[i] != mf[i];
   EXPECT_GT(count(mo), 300);
-  EXPECT_LT(count(mf), count(mo) * 0.8) << "open " << count(mo) << " px, fist " << count(mf) << " px";
+  EXPECT_LT(count(mf), count(mo) * 0.8)
+      << "open " << count(mo) << " px, fist " << count(mf) << " px";
   EXPECT_GT(differ, 150u);
 }
 
@@ -403,7 +412,8 @@ TEST_F(RendererTest, MouthOpeningChangesOnlyTheFace) {
   // And the mouth is on the face: the head joint projects above it, within a head's height.
   std::vector<glm::dmat3> rot;
   synth::Pose pose = synth::restPose(a.skeleton);
-  for (std::size_t j = 0; j < pose.local.size(); ++j) pose.local[j] = synth::eulerZXYToMatrix(f.euler[j]);
+  for (std::size_t j = 0; j < pose.local.size(); ++j)
+    pose.local[j] = synth::eulerZXYToMatrix(f.euler[j]);
   pose.root = f.root;
   const auto pos = synth::forwardKinematics(a.skeleton, pose, &rot);
   const glm::dvec2 head = flat_->project(pos[static_cast<std::size_t>(a.skeleton.find("head"))]);
@@ -441,7 +451,9 @@ TEST(RendererLayerTest, CachedStaticLayerGivesTheSamePixelsAsDrawingEveryPart) {
   const auto head = static_cast<std::size_t>(a.skeleton.find("head"));
   ASSERT_GT(frames.size(), 60u);
   for (std::size_t k = 12; k < 40; ++k) {
-    const double turn = k < 24 ? 0.01 * static_cast<double>(k - 11) : k < 32 ? 0.12 : 0.12 - 0.015 * static_cast<double>(k - 31);
+    const double turn = k < 24   ? 0.01 * static_cast<double>(k - 11)
+                        : k < 32 ? 0.12
+                                 : 0.12 - 0.015 * static_cast<double>(k - 31);
     frames[k].euler[spine].y += turn;
     frames[k].euler[head].x -= 0.5 * turn;
   }
@@ -496,7 +508,8 @@ TEST_F(RendererTest, MultisamplingBlendsEdgesAndSingleSamplingDoesNot) {
   const Animation& a = animation("neutral");
   const AnimationFrame& f = a.frames[firstStrokeEndFrame(a)];
   std::set<Rgb> palette = {kFlatBackground};
-  for (std::size_t m = 0; m < kMaterialCount; ++m) palette.insert(flatColour(static_cast<Material>(m)));
+  for (std::size_t m = 0; m < kMaterialCount; ++m)
+    palette.insert(flatColour(static_cast<Material>(m)));
   const auto blended = [&](const Image& img) {
     int n = 0;
     for (std::size_t i = 0; i < img.rgba.size(); i += 4) {
@@ -515,8 +528,14 @@ TEST_F(RendererTest, MultisamplingBlendsEdgesAndSingleSamplingDoesNot) {
 
 TEST_F(RendererTest, InvalidInputsThrowRenderError) {
   const synth::Skeleton& skel = animation("neutral").skeleton;
-  for (const auto& [w, h] : std::vector<std::pair<int, int>>{
-           {0, 0}, {0, 480}, {640, 0}, {641, 480}, {640, 481}, {-640, 480}, {8194, 480}, {640, 8194}}) {
+  for (const auto& [w, h] : std::vector<std::pair<int, int>>{{0, 0},
+                                                             {0, 480},
+                                                             {640, 0},
+                                                             {641, 480},
+                                                             {640, 481},
+                                                             {-640, 480},
+                                                             {8194, 480},
+                                                             {640, 8194}}) {
     EXPECT_THROW(BodyRenderer(skel, flatOptions(w, h)), RenderError) << w << "x" << h;
   }
   RenderOptions bad_samples = flatOptions(64, 64);

@@ -23,7 +23,10 @@ struct Planes {
   int w, h, y_stride, c_stride;
   std::vector<std::uint8_t> y, u, v;
   Planes(int width, int height, int pad = 0)
-      : w(width), h(height), y_stride(width + pad), c_stride(width / 2 + pad),
+      : w(width),
+        h(height),
+        y_stride(width + pad),
+        c_stride(width / 2 + pad),
         y(static_cast<std::size_t>(y_stride) * height, 0xEE),
         u(static_cast<std::size_t>(c_stride) * (height / 2), 0xEE),
         v(static_cast<std::size_t>(c_stride) * (height / 2), 0xEE) {}
@@ -47,9 +50,15 @@ Image noise(int w, int h, unsigned seed) {
 }
 
 // The definition in real arithmetic, rounded to nearest.
-int refY(double r, double g, double b) { return static_cast<int>(std::floor(16 + (66 * r + 129 * g + 25 * b) / 256 + 0.5)); }
-int refU(double r, double g, double b) { return static_cast<int>(std::floor(128 + (-38 * r - 74 * g + 112 * b) / 256 + 0.5)); }
-int refV(double r, double g, double b) { return static_cast<int>(std::floor(128 + (112 * r - 94 * g - 18 * b) / 256 + 0.5)); }
+int refY(double r, double g, double b) {
+  return static_cast<int>(std::floor(16 + (66 * r + 129 * g + 25 * b) / 256 + 0.5));
+}
+int refU(double r, double g, double b) {
+  return static_cast<int>(std::floor(128 + (-38 * r - 74 * g + 112 * b) / 256 + 0.5));
+}
+int refV(double r, double g, double b) {
+  return static_cast<int>(std::floor(128 + (112 * r - 94 * g - 18 * b) / 256 + 0.5));
+}
 
 TEST(YuvTest, PrimaryColoursHaveTheirBt601LimitedRangeValues) {
   struct Case {
@@ -72,9 +81,12 @@ TEST(YuvTest, MatchesTheDefinitionOnNoiseWithPaddedStrides) {
   const Image img = noise(34, 18, 7);
   Planes p(34, 18, 5);
   rgbaToYuv420(img, p.view());
-  const auto px = [&](int x, int y, int c) { return img.rgba[(static_cast<std::size_t>(y) * 34 + x) * 4 + c]; };
+  const auto px = [&](int x, int y, int c) {
+    return img.rgba[(static_cast<std::size_t>(y) * 34 + x) * 4 + c];
+  };
   for (int y = 0; y < 18; ++y) {
-    for (int x = 0; x < 34; ++x) ASSERT_EQ(p.Y(x, y), refY(px(x, y, 0), px(x, y, 1), px(x, y, 2))) << x << "," << y;
+    for (int x = 0; x < 34; ++x)
+      ASSERT_EQ(p.Y(x, y), refY(px(x, y, 0), px(x, y, 1), px(x, y, 2))) << x << "," << y;
     // The padding after each row is left alone.
     for (int x = 34; x < p.y_stride; ++x) ASSERT_EQ(p.Y(x, y), 0xEE);
   }
@@ -82,7 +94,9 @@ TEST(YuvTest, MatchesTheDefinitionOnNoiseWithPaddedStrides) {
     for (int x = 0; x < 17; ++x) {
       double m[3] = {0, 0, 0};
       for (int c = 0; c < 3; ++c)
-        m[c] = (px(2 * x, 2 * y, c) + px(2 * x + 1, 2 * y, c) + px(2 * x, 2 * y + 1, c) + px(2 * x + 1, 2 * y + 1, c)) / 4.0;
+        m[c] = (px(2 * x, 2 * y, c) + px(2 * x + 1, 2 * y, c) + px(2 * x, 2 * y + 1, c) +
+                px(2 * x + 1, 2 * y + 1, c)) /
+               4.0;
       // The integer sum of four rounds like the mean, except exactly at a tie.
       EXPECT_NEAR(p.U(x, y), refU(m[0], m[1], m[2]), 1) << x << "," << y;
       EXPECT_NEAR(p.V(x, y), refV(m[0], m[1], m[2]), 1) << x << "," << y;

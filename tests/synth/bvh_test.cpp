@@ -280,8 +280,9 @@ TEST(BvhExport, IndependentReaderReproducesWristPositions) {
   std::filesystem::remove_all(path.parent_path());
 }
 
-// The check: a synthesized utterance exported as BVH and as JSON, the BVH read back by
-// the independent reader above, gives the JSON file's wrist positions within 1 mm on every frame.
+// The outside-reader check: a synthesized utterance exported as BVH and as JSON, the BVH read back
+// by the independent reader above, gives the JSON file's wrist positions within 1 mm on every
+// frame.
 TEST(BvhExport, SynthesizedUtteranceMatchesItsJson) {
   for (const char* preset : {"neutral", "strong"}) {
     Expressivity e = testing::defaultAgent().defaults;

@@ -1,8 +1,9 @@
-// The animation JSON contract of DESIGN.md: the field names, a lossless round trip, and errors.
+// The animation JSON contract of docs/formats.md: the field names, a lossless round trip, and
+// errors.
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "synth/export.h"
@@ -26,7 +27,8 @@ TEST(AnimationJson, HasTheContractFields) {
   const nlohmann::json j = animationToJson(a);
   EXPECT_EQ(j.at("fps"), 25);
   EXPECT_DOUBLE_EQ(j.at("duration").get<double>(), a.duration);
-  for (const char* d : {"oac", "spc", "tmp", "flt", "pwr", "rep"}) EXPECT_TRUE(j["expressivity"].contains(d)) << d;
+  for (const char* d : {"oac", "spc", "tmp", "flt", "pwr", "rep"})
+    EXPECT_TRUE(j["expressivity"].contains(d)) << d;
   const auto& words = j.at("speech").at("words");
   ASSERT_EQ(words.size(), 7u);
   for (const char* k : {"text", "start", "end", "stress"}) EXPECT_TRUE(words[3].contains(k)) << k;
@@ -37,7 +39,8 @@ TEST(AnimationJson, HasTheContractFields) {
   EXPECT_TRUE(j["gestures"][0]["phases"][0].contains("type"));
   ASSERT_EQ(j.at("frames").size(), a.frames.size());
   const auto& f = j["frames"][10];
-  for (const char* k : {"t", "joints", "wrist_r", "wrist_l", "elbow_r", "elbow_l", "hand_closure_r", "hand_closure_l"})
+  for (const char* k : {"t", "joints", "wrist_r", "wrist_l", "elbow_r", "elbow_l", "hand_closure_r",
+                        "hand_closure_l"})
     EXPECT_TRUE(f.contains(k)) << k;
   EXPECT_TRUE(f["joints"].contains("r_shoulder"));
   EXPECT_EQ(f["joints"]["r_shoulder"].size(), 3u);
@@ -60,11 +63,13 @@ TEST(AnimationJson, RoundTripsThroughAFile) {
       EXPECT_EQ(b.frames[i].hand_closure[s], a.frames[i].hand_closure[s]);
     }
     ASSERT_EQ(b.frames[i].euler.size(), a.frames[i].euler.size());
-    for (size_t k = 0; k < a.frames[i].euler.size(); ++k) EXPECT_EQ(b.frames[i].euler[k], a.frames[i].euler[k]);
+    for (size_t k = 0; k < a.frames[i].euler.size(); ++k)
+      EXPECT_EQ(b.frames[i].euler[k], a.frames[i].euler[k]);
   }
   // The features of the file equal those of the animation it came from.
   const auto fa = featureList(computeFeatures(a)), fb = featureList(computeFeatures(b));
-  for (size_t i = 0; i < fa.size(); ++i) EXPECT_DOUBLE_EQ(fa[i].second, fb[i].second) << fa[i].first;
+  for (size_t i = 0; i < fa.size(); ++i)
+    EXPECT_DOUBLE_EQ(fa[i].second, fb[i].second) << fa[i].first;
   fs::remove_all(dir);
 }
 

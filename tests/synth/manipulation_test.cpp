@@ -1,11 +1,11 @@
-// The manipulation check (issue "Must show"): stepping one dimension through -1, -0.5, 0, 0.5, 1
+// The manipulation check: stepping one dimension through -1, -0.5, 0, 0.5, 1
 // (oac: 0.1 .. 1) with the others at the agent's neutral values moves its motion feature
 // monotonically the intended way on every built-in utterance, and strictly from end to end on
 // the paper's Gurley Brown utterance.
+#include <gtest/gtest.h>
+
 #include <functional>
 #include <sstream>
-
-#include <gtest/gtest.h>
 
 #include "synth/features.h"
 #include "tests/synth/test_support.h"
@@ -22,9 +22,12 @@ struct Check {
 
 const std::vector<Check>& checks() {
   static const std::vector<Check> c = {
-      {"spc", "mean_wrist_distance", [](const MotionFeatures& f) { return f.mean_wrist_distance; }, +1},
-      {"spc", "elbow_lateral_offset", [](const MotionFeatures& f) { return f.elbow_lateral_offset; }, +1},
-      {"tmp", "mean_stroke_duration", [](const MotionFeatures& f) { return f.mean_stroke_duration; }, -1},
+      {"spc", "mean_wrist_distance", [](const MotionFeatures& f) { return f.mean_wrist_distance; },
+       +1},
+      {"spc", "elbow_lateral_offset",
+       [](const MotionFeatures& f) { return f.elbow_lateral_offset; }, +1},
+      {"tmp", "mean_stroke_duration",
+       [](const MotionFeatures& f) { return f.mean_stroke_duration; }, -1},
       {"flt", "retractions", [](const MotionFeatures& f) { return double(f.retractions); }, -1},
       {"flt", "mean_jerk", [](const MotionFeatures& f) { return f.mean_jerk; }, -1},
       {"pwr", "peak_acceleration", [](const MotionFeatures& f) { return f.peak_acceleration; }, +1},

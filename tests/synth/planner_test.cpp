@@ -1,7 +1,7 @@
-// GesturePlanner and MotorPlanner: the §5.3 formulas exactly as DESIGN.md states them.
-#include <cmath>
-
+// GesturePlanner and MotorPlanner: the §5.3 formulas exactly as docs/design.md states them.
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "synth/gesture_planner.h"
 #include "synth/ik.h"
@@ -31,7 +31,10 @@ bool hasGestureOn(const GesturePlan& plan, int word) {
 TEST(ActivationFilter, MatchesIffIntensityAtMostOac) {
   ApmlTag tag;
   tag.intensity = 0.4;
-  struct Row { double oac; bool matched; };
+  struct Row {
+    double oac;
+    bool matched;
+  };
   for (const Row& r : {Row{0.0, false}, Row{0.1, false}, Row{0.39, false}, Row{0.4, true},
                        Row{0.41, true}, Row{1.0, true}}) {
     EXPECT_EQ(passesActivation(tag, r.oac), r.matched) << "oac " << r.oac;
@@ -48,16 +51,19 @@ TEST(ActivationFilter, PaperExampleDeicticOnYou) {
   const auto& u = utterance("fig2");
   ASSERT_EQ(u.apml.words.size(), 7u);
   for (double oac : {0.1, 0.3, 0.39}) {
-    const GesturePlan plan = planGestures(u.apml, u.speech, builtinLexicon(), defaultAgent(), withOac(oac));
+    const GesturePlan plan =
+        planGestures(u.apml, u.speech, builtinLexicon(), defaultAgent(), withOac(oac));
     EXPECT_FALSE(hasGestureOn(plan, 3)) << "oac " << oac;
   }
   for (double oac : {0.4, 0.5, 1.0}) {
-    const GesturePlan plan = planGestures(u.apml, u.speech, builtinLexicon(), defaultAgent(), withOac(oac));
+    const GesturePlan plan =
+        planGestures(u.apml, u.speech, builtinLexicon(), defaultAgent(), withOac(oac));
     EXPECT_TRUE(hasGestureOn(plan, 3)) << "oac " << oac;
   }
   for (const std::string& name : testing::builtinUtteranceNames()) {
     const auto& v = utterance(name);
-    EXPECT_TRUE(planGestures(v.apml, v.speech, builtinLexicon(), defaultAgent(), withOac(0.0)).gestures.empty())
+    EXPECT_TRUE(planGestures(v.apml, v.speech, builtinLexicon(), defaultAgent(), withOac(0.0))
+                    .gestures.empty())
         << name;
   }
 }
@@ -199,12 +205,14 @@ TEST(MotorPlanner, TracksAreOrderedAndGesturesDoNotOverlapOnAHand) {
       e.flt = -v;
       e.rep = v;
       const GesturePlan plan = planGestures(u.apml, u.speech, builtinLexicon(), defaultAgent(), e);
-      const MotorPlan mp = buildMotorPlan(plan, builtinLexicon().rest(), defaultAgent(), e, u.speech.duration);
+      const MotorPlan mp =
+          buildMotorPlan(plan, builtinLexicon().rest(), defaultAgent(), e, u.speech.duration);
       for (int s = 0; s < 2; ++s) {
         ASSERT_FALSE(mp.track[s].empty());
         EXPECT_EQ(mp.track[s].front().t, 0.0);
         for (size_t i = 1; i < mp.track[s].size(); ++i)
-          EXPECT_GT(mp.track[s][i].t, mp.track[s][i - 1].t) << name << " hand " << s << " key " << i;
+          EXPECT_GT(mp.track[s][i].t, mp.track[s][i - 1].t)
+              << name << " hand " << s << " key " << i;
       }
       for (const AnimatedGesture& g : mp.gestures) {
         for (size_t i = 1; i < g.phases.size(); ++i)

@@ -1,12 +1,14 @@
 // Speech timing from flite: alignment of flite's words to APML tokens, timing invariants,
 // determinism, audio, errors and WAV output.
+#include "synth/speech.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -16,7 +18,6 @@
 #include <vector>
 
 #include "synth/error.h"
-#include "synth/speech.h"
 
 namespace gs = gesturelab::synth;
 namespace fs = std::filesystem;
@@ -161,7 +162,8 @@ TEST(Speech, StressTimeIsTheStressedVowelOnset) {
         break;
       }
     }
-    EXPECT_DOUBLE_EQ(w.stress_time, s.syllables[static_cast<size_t>(expected)].vowel_onset) << w.text;
+    EXPECT_DOUBLE_EQ(w.stress_time, s.syllables[static_cast<size_t>(expected)].vowel_onset)
+        << w.text;
   }
   // "works": w-er-k-s; the vowel "er" starts after the onset "w", so stress_time > start.
   EXPECT_GT(s.words[1].stress_time, s.words[1].start);
@@ -176,9 +178,10 @@ TEST(Speech, StressTimeIsTheStressedVowelOnset) {
 
 struct AlignCase {
   std::vector<std::string> words;
-  std::vector<bool> speakable;   // per word
-  int number_index = -1;         // a word that is a number, spoken as >= 2 syllables
-  std::vector<size_t> syllables; // expected syllable count per word (flite 2.2 lexicon); empty: unchecked
+  std::vector<bool> speakable;  // per word
+  int number_index = -1;        // a word that is a number, spoken as >= 2 syllables
+  std::vector<size_t>
+      syllables;  // expected syllable count per word (flite 2.2 lexicon); empty: unchecked
 };
 
 void PrintTo(const AlignCase& c, std::ostream* os) {
@@ -221,18 +224,26 @@ INSTANTIATE_TEST_SUITE_P(
     Tokens, SpeechAlignment,
     ::testing::Values(
         AlignCase{{"Whatever", "works", "for", "you,", "that's", "for", "you."},
-                  {true, true, true, true, true, true, true}, -1, {3, 1, 1, 1, 2, 1, 1}},
+                  {true, true, true, true, true, true, true},
+                  -1,
+                  {3, 1, 1, 1, 2, 1, 1}},
         AlignCase{{"that's", "don't", "I'll", "let's", "thats"},
-                  {true, true, true, true, true}, -1, {2, 1, 2, 2, 1}},
-        AlignCase{{"I", "am", "42", "years", "old"}, {true, true, true, true, true}, 2,
-                  {1, 1, 3, 1, 1}},
+                  {true, true, true, true, true},
+                  -1,
+                  {2, 1, 2, 2, 1}},
+        AlignCase{
+            {"I", "am", "42", "years", "old"}, {true, true, true, true, true}, 2, {1, 1, 3, 1, 1}},
         AlignCase{{"the", "rest", "of", "our", "lives."}, {true, true, true, true, true}, -1, {}},
         AlignCase{{"WHATEVER", "Works", "fOr", "YOU"}, {true, true, true, true}, -1, {3, 1, 1, 1}},
         AlignCase{{"please", "--", "mind", "...", "your", "business!"},
-                  {true, false, true, false, true, true}, -1, {1, 0, 1, 0, 1, 2}},
+                  {true, false, true, false, true, true},
+                  -1,
+                  {1, 0, 1, 0, 1, 2}},
         AlignCase{{"--", "hello", "there"}, {false, true, true}, -1, {0, 2, 1}},
         AlignCase{{"the", "the", "the"}, {true, true, true}, -1, {1, 1, 1}},
-        AlignCase{{"Mr.", "Smith", "paid", "(42)", "dollars"}, {true, true, true, true, true}, 3,
+        AlignCase{{"Mr.", "Smith", "paid", "(42)", "dollars"},
+                  {true, true, true, true, true},
+                  3,
                   {2, 1, 1, 3, 2}},
         AlignCase{{"in", "1990", "we", "left"}, {true, true, true, true}, 1, {1, 4, 1, 1}},
         // A token holding white space stays one word.

@@ -1,11 +1,11 @@
-// Stroke synchronisation (DESIGN.md "Stroke sync"): every stroke end lies on the onset of a
+// Stroke synchronisation (docs/design.md "Stroke sync"): every stroke end lies on the onset of a
 // stressed vowel — the first on its accent's — and the animated wrist is at the stroke-end pose
 // then.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
-
 #include <glm/geometric.hpp>
-#include <gtest/gtest.h>
 
 #include "synth/gesture_planner.h"
 #include "synth/motor_planner.h"
@@ -49,7 +49,9 @@ TEST(StrokeSync, StrokeEndsOnStressedVowels) {
         // The affiliate is an accented word; its stroke ends on its stressed vowel.
         EXPECT_NEAR(g.stroke_ends.front(), w.stress_time, frame) << name << " " << g.id;
         bool in_vowel = false;
-        for (int si : w.syllables) in_vowel = in_vowel || std::abs(u.speech.syllables[si].vowel_onset - w.stress_time) < 1e-9;
+        for (int si : w.syllables)
+          in_vowel =
+              in_vowel || std::abs(u.speech.syllables[si].vowel_onset - w.stress_time) < 1e-9;
         EXPECT_TRUE(in_vowel) << name << " " << g.id << ": stress time is no vowel onset";
         for (double r : g.stroke_ends) {
           double best = 1e9;
@@ -67,7 +69,8 @@ TEST(StrokeSync, WristIsAtTheStrokeEndPoseOnTheAccent) {
     const auto& u = testing::utterance(name);
     for (const Expressivity& e : settings()) {
       const GesturePlan plan = planGestures(u.apml, u.speech, builtinLexicon(), defaultAgent(), e);
-      const MotorPlan mp = buildMotorPlan(plan, builtinLexicon().rest(), defaultAgent(), e, u.speech.duration);
+      const MotorPlan mp =
+          buildMotorPlan(plan, builtinLexicon().rest(), defaultAgent(), e, u.speech.duration);
       // Sampled finely, so that a corner (flt = -1) is not cut by the frame sampling.
       const Animation a = testing::synthesizeBuiltin(name, e, 200);
       for (size_t gi = 0; gi < plan.gestures.size(); ++gi) {
@@ -78,7 +81,8 @@ TEST(StrokeSync, WristIsAtTheStrokeEndPoseOnTheAccent) {
           // The key exists at exactly the stroke-end time...
           bool keyed = false;
           for (const TimedKey& k : mp.track[s])
-            keyed = keyed || (std::abs(k.t - g.stroke_end) < 1e-9 && glm::length(k.pose.target - target) < 1e-12);
+            keyed = keyed || (std::abs(k.t - g.stroke_end) < 1e-9 &&
+                              glm::length(k.pose.target - target) < 1e-12);
           EXPECT_TRUE(keyed) << name << " gesture " << gi;
           // ...and the animated wrist passes through the stroke-end pose within one 25 fps frame
           // of the accent (within 2 mm; unreachable targets excepted).
@@ -90,9 +94,11 @@ TEST(StrokeSync, WristIsAtTheStrokeEndPoseOnTheAccent) {
           const int window = a.fps / 25;
           double best = 1e9;
           for (int k = std::max(0, kc - window); k + 1 < n && k <= kc + window; ++k)
-            best = std::min(best, distanceToSegment(target, a.frames[k].wrist[s], a.frames[k + 1].wrist[s]));
+            best = std::min(
+                best, distanceToSegment(target, a.frames[k].wrist[s], a.frames[k + 1].wrist[s]));
           EXPECT_LE(best, 0.002) << name << " gesture " << gi << " hand " << s << " spc " << e.spc
-                                 << " tmp " << e.tmp << " flt " << e.flt << " pwr " << e.pwr << " rep " << e.rep;
+                                 << " tmp " << e.tmp << " flt " << e.flt << " pwr " << e.pwr
+                                 << " rep " << e.rep;
         }
       }
     }

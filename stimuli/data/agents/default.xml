@@ -2,7 +2,7 @@
 <!--
   The shipped agent profile: every field written out with the defaults of synth/agent.h.
   Every element and attribute is optional; a value left out keeps that default.
-  Units: metres, seconds, radians, Hz. World frame as in DESIGN.md (+y up, +z towards the viewer).
+  Units: metres, seconds, radians, Hz. World frame as in docs/design.md (+y up, +z towards the viewer).
 -->
 <agent name="default">
   <!-- Body dimensions in the rest pose (metres). Heights are from the floor and must increase
@@ -14,7 +14,7 @@
         hip_height="0.95" neck_height="1.50" head_height="1.62"/>
 
   <!-- §3: "as part of an individualized agent's definition, personal default values for the
-       expressivity attributes are defined". 0 is the generic agent; oac in [0,1] (DESIGN.md,
+       expressivity attributes are defined". 0 is the generic agent; oac in [0,1] (docs/design.md,
        OAC filter: a tag is matched iff oac > 0 and intensity <= oac), the others in [-1,1]. -->
   <expressivity oac="0.5" spc="0" tmp="0" flt="0" pwr="0" rep="0"/>
 
@@ -24,7 +24,7 @@
   <spatial horiz="0.5" vert="0.3" front="0.25" default_swivel="0.5"/>
 
   <!-- §5.3 Temporal Extent: Fitts' law T = a + b log2(d_cm + 1) with b = (1 - tmp_gain * tmp) b0
-       (DESIGN.md: the sign is chosen so that positive tmp is faster, as §5.4 uses it). fitts_a in
+       (docs/design.md: the sign is chosen so that positive tmp is faster, as §5.4 uses it). fitts_a in
        seconds, fitts_b0 = 0.1 s/bit after Kopp; tmp_gain in [0,1) keeps b > 0; stroke_speedup in
        (0,1] multiplies b on stroke segments only ("increasing only the speed of the stroke"). -->
   <timing fitts_a="0.05" fitts_b0="0.1" tmp_gain="0.2" stroke_speedup="0.7"/>
@@ -35,7 +35,7 @@
   <fluidity retract_threshold_base="0.9" retract_threshold_gain="0.7"/>
 
   <!-- §5.3 Repetition: stroke expansion looks ahead over a horizon of h0 * (1 + rep) seconds
-       (DESIGN.md, REP); rep = -1 never repeats. -->
+       (docs/design.md, REP); rep = -1 never repeats. -->
   <repetition h0="0.8"/>
 
   <!-- §5.2: the deictic "remains in a post-stroke hold": seconds a stroke end is held when
