@@ -41,10 +41,21 @@ try {
     fail(`duration ${meta.duration} s, expected ${frameCount / fps} s within a frame`);
   }
 
-  // Play half a second: the AAC track decodes.
+  // Play until the AAC track has decoded (polled, so that a loaded machine, where half a second
+  // of wall time may pass before the decoder starts, does not fail the check; at most 20 s).
   const audioBytes = await page.evaluate(() => new Promise((resolve, reject) => {
     const v = document.getElementById('v');
-    v.play().then(() => setTimeout(() => { v.pause(); resolve(v.webkitAudioDecodedByteCount); }, 500), reject);
+    const started = performance.now();
+    const poll = () => {
+      const bytes = v.webkitAudioDecodedByteCount;
+      if (bytes > 0 || performance.now() - started > 20000) {
+        v.pause();
+        resolve(bytes);
+      } else {
+        setTimeout(poll, 100);
+      }
+    };
+    v.play().then(() => setTimeout(poll, 100), reject);
   }));
   if (!(audioBytes > 0)) fail(`no audio decoded while playing (${audioBytes} bytes)`);
 
