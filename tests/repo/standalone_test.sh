@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The repository stands on its own: no tracked file refers to anything outside it (a sibling
-# folder such as ../shared, a design document that is not in docs/) or to the numbers of an issue
+# folder of the checkout, a design document that is not in docs/) or to the numbers of an issue
 # tracker a reader of the clone cannot see. Comments say the rule or the target itself.
 #   standalone_test.sh SOURCE_DIR
 set -euo pipefail
