@@ -23,7 +23,8 @@ struct MotionFeatures {
   double mean_jerk = 0;             // m/s^3, mean magnitude of the third derivative (FLT)
   double overshoot = 0;             // m, mean travel past the stroke-end position along the
                                     // stroke direction during the post-stroke hold (its first
-                                    // 0.3 s) after each stroke end that is held (PWR)
+                                    // 0.3 s), over the strokes followed directly by a
+                                    // post-stroke hold (not the repeated strokes) (PWR)
   double mean_hand_closure = 0;     // 0 open .. 1 fist, mean over gesturing frames (PWR)
 };
 

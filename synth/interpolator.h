@@ -1,7 +1,8 @@
 // Interpolator (§4, §5.3): in-between frames at the animation rate. Each wrist's position follows
-// a Kochanek–Bartels spline through its timed keys with continuity = flt and tension = bias = pwr;
-// hand orientations are slerped, hand shapes and swivel angles blended with an ease curve; the
-// arm is solved by IK every frame; ADDNOISE adds smooth seeded noise on holds.
+// a Kochanek–Bartels spline through its timed keys (continuity min(flt, 0); at stroke-end keys
+// tension max(pwr, 0) and bias -pwr, see WristTcb and docs/design.md "FLT", "PWR"); hand
+// orientations are slerped, hand shapes and swivel angles blended with an ease curve; the arm is
+// solved by IK every frame; ADDNOISE adds smooth seeded noise on holds.
 #pragma once
 
 #include <cstdint>
