@@ -31,6 +31,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 
+add_subdirectory(base)
 add_subdirectory(synth)
 add_subdirectory(render)
 add_subdirectory(cli)

@@ -1,6 +1,10 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+add_executable(base_tests base/file_io_test.cpp)
+target_link_libraries(base_tests PRIVATE gesturelab::base GTest::gtest_main gesturelab::options)
+gtest_discover_tests(base_tests PROPERTIES LABELS base DISCOVERY_TIMEOUT 60)
+
 add_executable(synth_tests
   synth/expressivity_test.cpp
   synth/agent_test.cpp
