@@ -28,6 +28,7 @@ add_library(gesturelab_synth
   export_json.cpp
   export_bvh.cpp
   export_bap.cpp
+  file_io.cpp
 )
 add_library(gesturelab::synth ALIAS gesturelab_synth)
 target_include_directories(gesturelab_synth PUBLIC ${PROJECT_SOURCE_DIR})
@@ -36,4 +37,4 @@ target_compile_definitions(gesturelab_synth PRIVATE
   GESTURELAB_SOURCE_DATA="${GESTURELAB_SOURCE_DATA}")
 target_link_libraries(gesturelab_synth
   PUBLIC glm::glm nlohmann_json::nlohmann_json gesturelab::options
-  PRIVATE pugixml::pugixml ${FLITE_VOICE_LIB} ${FLITE_CMULEX_LIB} ${FLITE_USENGLISH_LIB} ${FLITE_LIB} m)
+  PRIVATE gesturelab::base pugixml::pugixml ${FLITE_VOICE_LIB} ${FLITE_CMULEX_LIB} ${FLITE_USENGLISH_LIB} ${FLITE_LIB} m)

@@ -1,12 +1,12 @@
-// Exporters: animation JSON (the docs/formats.md contract), BVH, MPEG-4 BAP. Each writes to a
-// temporary file beside the target and renames it when complete, so a failure leaves no partial
-// output.
+// Exporters: animation JSON (the docs/formats.md contract), BVH, MPEG-4 BAP. Each writes through
+// writeFileAtomically (synth/file_io.h), so a failure leaves no partial output.
 #pragma once
 
 #include <nlohmann/json_fwd.hpp>
 #include <string>
 
 #include "synth/animation.h"
+#include "synth/file_io.h"
 
 namespace gesturelab::synth {
 
@@ -28,8 +28,5 @@ void writeBap(const Animation& anim, const std::string& path);
 
 // By extension: .json, .bvh or .bap (SynthError otherwise).
 void writeAnimation(const Animation& anim, const std::string& path);
-
-// Writes `content` to `path` via a temporary file and rename (SynthError naming path on failure).
-void writeFileAtomically(const std::string& path, const std::string& content);
 
 }  // namespace gesturelab::synth

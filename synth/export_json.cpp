@@ -1,7 +1,5 @@
 // The animation JSON (docs/formats.md, "Animation JSON"); the field names there are the contract.
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "synth/error.h"
 #include "synth/export.h"
@@ -207,16 +205,12 @@ void writeAnimationJson(const Animation& anim, const std::string& path) {
 }
 
 Animation readAnimationJson(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw SynthError(SourceLocation{path, 0, 0}, "cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
+  const std::string text = readFile(path, "animation JSON");
   json j;
   try {
-    j = json::parse(ss.str());
+    j = json::parse(text);
   } catch (const json::parse_error& e) {
     // nlohmann reports a byte offset; turn it into a line number.
-    const std::string text = ss.str();
     const size_t upto = std::min<size_t>(e.byte, text.size());
     int line = 1;
     for (size_t i = 0; i < upto; ++i)

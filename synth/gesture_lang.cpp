@@ -5,11 +5,12 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <iterator>
 #include <numbers>
 #include <sstream>
 #include <utility>
+
+#include "synth/file_io.h"
 
 namespace gesturelab::synth {
 
@@ -780,13 +781,7 @@ GesturePrototype parseGesture(std::string_view text, const std::string& file) {
 }
 
 GesturePrototype loadGesture(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SynthError(SourceLocation{path, 0, 0}, "cannot open gesture file '" + path + "'");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad())
-    throw SynthError(SourceLocation{path, 0, 0}, "cannot read gesture file '" + path + "'");
-  return parseGesture(ss.str(), path);
+  return parseGesture(readFile(path, "gesture file"), path);
 }
 
 }  // namespace gesturelab::synth

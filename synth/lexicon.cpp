@@ -3,10 +3,9 @@
 #include "synth/lexicon.h"
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string_view>
 
+#include "synth/file_io.h"
 #include "synth/xml_reader.h"
 
 namespace gesturelab::synth {
@@ -22,16 +21,6 @@ bool validName(std::string_view name) {
     if (!ok) return false;
   }
   return true;
-}
-
-std::string readFile(const std::string& path, const char* what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in || std::filesystem::is_directory(path))
-    throw SynthError(SourceLocation{path, 0, 0},
-                     std::string("cannot open ") + what + " '" + path + "'");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 }  // namespace

@@ -2,15 +2,12 @@
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <set>
-#include <sstream>
+
+#include "synth/file_io.h"
 
 namespace gesturelab::synth {
 
@@ -60,19 +57,7 @@ std::string formatNumber(double value) {
 }
 
 std::string readTextFile(const std::string& path, const std::string& what) {
-  const SourceLocation loc{path, 0, 0};
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec))
-    throw SynthError(loc, "cannot open " + what + ": no such file");
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw SynthError(loc, "cannot open " + what + ": not a regular file");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SynthError(loc, "cannot open " + what + ": " + std::strerror(errno));
-  std::ostringstream content;
-  content << in.rdbuf();
-  if (in.bad()) throw SynthError(loc, "cannot read " + what);
-  return content.str();
+  return readFile(path, what);
 }
 
 bool isTextNode(pugi::xml_node node) {

@@ -36,8 +36,8 @@ std::optional<double> parseNumber(std::string_view text);
 // The shortest text that reads back as `value` ("1.5", "-1", "nan"), for error messages.
 std::string formatNumber(double value);
 
-// Reads a whole file; throws SynthError naming `path` (and `what`, e.g. "APML file") when it is
-// missing, not a regular file, or unreadable.
+// Reads a whole file (synth/file_io.h's readFile); throws SynthError naming `path` (and `what`,
+// e.g. "APML file") when it is missing, a directory, or unreadable.
 std::string readTextFile(const std::string& path, const std::string& what);
 
 // True for character data (PCDATA or CDATA) nodes.

@@ -92,11 +92,27 @@ TEST(AnimationJson, ErrorsNameTheFileAndChangeNothing) {
     std::ofstream(path) << "{\"hello\": 1}";
     EXPECT_THROW(readAnimationJson(path), SynthError);
   }
-  EXPECT_THROW(readAnimationJson((dir / "missing.json").string()), SynthError);
+  {
+    // File-system failures come back as SynthError at the path, with the system's reason.
+    const std::string path = (dir / "missing.json").string();
+    try {
+      readAnimationJson(path);
+      FAIL() << "missing file accepted";
+    } catch (const SynthError& e) {
+      EXPECT_EQ(e.location().file, path);
+      EXPECT_NE(e.message().find("No such file or directory"), std::string::npos) << e.what();
+    }
+  }
   const Animation a = sample();
   EXPECT_THROW(writeAnimation(a, (dir / "x.mp3").string()), SynthError);
   EXPECT_FALSE(fs::exists(dir / "x.mp3"));
-  EXPECT_THROW(writeAnimationJson(a, (dir / "no" / "such" / "a.json").string()), SynthError);
+  const std::string nowhere = (dir / "no" / "such" / "a.json").string();
+  try {
+    writeAnimationJson(a, nowhere);
+    FAIL() << "wrote into a missing folder";
+  } catch (const SynthError& e) {
+    EXPECT_EQ(e.location().file, nowhere);
+  }
   EXPECT_FALSE(fs::exists(dir / "no"));
   size_t leftovers = 0;
   for (const auto& entry : fs::directory_iterator(dir))
