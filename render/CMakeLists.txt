@@ -28,4 +28,4 @@ target_compile_definitions(gesturelab_render PRIVATE GL_GLEXT_PROTOTYPES
   GESTURELAB_FONT_FILE="/usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf")
 target_link_libraries(gesturelab_render
   PUBLIC gesturelab::synth gesturelab::options
-  PRIVATE PkgConfig::OSMESA PkgConfig::LIBAV PkgConfig::FREETYPE PNG::PNG Threads::Threads)
+  PRIVATE gesturelab::base PkgConfig::OSMESA PkgConfig::LIBAV PkgConfig::FREETYPE PNG::PNG Threads::Threads)

@@ -8,14 +8,12 @@
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
 #include <deque>
-#include <filesystem>
 #include <mutex>
-#include <system_error>
+#include <string_view>
 
+#include "render/file_io.h"
 #include "render/yuv.h"
 
 extern "C" {
@@ -29,8 +27,6 @@ extern "C" {
 
 namespace gesturelab::render {
 namespace {
-
-namespace fs = std::filesystem;
 
 // --- RAII for the libav handles -------------------------------------------------------------
 
@@ -92,42 +88,6 @@ CodecContextPtr allocCodecContext(const AVCodec* codec) {
   return c;
 }
 
-// Removes the file at `path` when destroyed, unless release()d.
-class TempFile {
- public:
-  explicit TempFile(std::string path) : path_(std::move(path)) {}
-  ~TempFile() {
-    if (!path_.empty()) {
-      std::error_code ec;
-      fs::remove(path_, ec);
-    }
-  }
-  TempFile(const TempFile&) = delete;
-  TempFile& operator=(const TempFile&) = delete;
-  const std::string& path() const { return path_; }
-  void release() { path_.clear(); }
-
- private:
-  std::string path_;
-};
-
-// Renames the finished temporary file onto `path` (atomic on one file system).
-void commit(TempFile& temp, const std::string& path) {
-  std::error_code ec;
-  fs::rename(temp.path(), path, ec);
-  if (ec)
-    throw RenderError("cannot rename '" + temp.path() + "' to '" + path + "': " + ec.message());
-  temp.release();
-}
-
-void checkWritableTarget(const std::string& path) {
-  if (path.empty()) throw RenderError("output path is empty");
-  const fs::path p(path);
-  if (!p.has_filename()) throw RenderError("output path '" + path + "' names a directory");
-  std::error_code ec;
-  if (fs::is_directory(p, ec)) throw RenderError("output path '" + path + "' is a directory");
-}
-
 constexpr std::array<int, 12> kAacRates = {8000,  11025, 12000, 16000, 22050, 24000,
                                            32000, 44100, 48000, 64000, 88200, 96000};
 
@@ -166,14 +126,6 @@ void validate(const EncodeOptions& o) {
   }
 }
 
-std::string partialPath(const std::string& path) {
-  const fs::path p(path);
-  // Appended, not "." + name + ...: GCC 12 at -O3 warns falsely (-Wrestrict) on the latter.
-  std::string name = ".";
-  name.append(p.filename().string()).append(".partial");
-  return (p.parent_path() / name).string();
-}
-
 // --- Mp4Writer ------------------------------------------------------------------------------
 
 namespace {
@@ -202,19 +154,18 @@ struct AudioOutput {
 }  // namespace
 
 struct Mp4Writer::Impl {
-  // Declaration order matters: the file is closed (format context) before the temporary is
-  // removed (temp), and the codecs are freed first.
+  // Declaration order matters: the codecs are freed first, then the muxer's file is closed
+  // (format context), then the temporary (file) is closed and, when not committed, discarded.
   std::string path;
   EncodeOptions options;
-  TempFile temp;
+  std::unique_ptr<base::AtomicFile> file;
   FormatContextPtr format;
   VideoOutput video;
   AudioOutput audio;
   bool with_audio = false;
   bool finished = false;
 
-  Impl(const std::string& p, const EncodeOptions& o, bool a)
-      : path(p), options(o), temp(partialPath(p)), with_audio(a) {}
+  Impl(const std::string& p, const EncodeOptions& o, bool a) : path(p), options(o), with_audio(a) {}
 
   std::string where() const { return "encoding '" + path + "'"; }
 
@@ -306,21 +257,26 @@ Mp4Writer::Mp4Writer(const std::string& path, const EncodeOptions& options, bool
     if (av_log_get_level() > AV_LOG_ERROR) av_log_set_level(AV_LOG_ERROR);
   });
   validate(options);
-  checkWritableTarget(path);
   impl_ = std::make_unique<Impl>(path, options, with_audio);
   Impl& m = *impl_;
+  m.file = renderFileIo([&] { return std::make_unique<base::AtomicFile>(path); });
 
   AVFormatContext* raw = nullptr;
-  // The format is named: the temporary's ".partial" suffix says nothing.
-  check(avformat_alloc_output_context2(&raw, nullptr, "mp4", m.temp.path().c_str()),
+  // The format is named: the temporary's name ("/proc/self/fd/N", ".NAME.tmp-XXXXXX") says
+  // nothing.
+  check(avformat_alloc_output_context2(&raw, nullptr, "mp4", m.file->openPath().c_str()),
         m.where() + ": creating the MP4 muxer");
   m.format.reset(raw);
 
   m.openVideo();
   if (with_audio) m.openAudio();
 
-  check(avio_open(&m.format->pb, m.temp.path().c_str(), AVIO_FLAG_WRITE),
-        "cannot open '" + m.temp.path() + "' for writing (output '" + path + "')");
+  // libavformat opens the temporary by name (and re-opens it for reading in the faststart pass).
+  const int opened = avio_open(&m.format->pb, m.file->openPath().c_str(), AVIO_FLAG_WRITE);
+  if (opened < 0) {
+    throw RenderError(path, "cannot open the temporary file " + m.file->openPath() +
+                                " for writing: " + avErrorText(opened));
+  }
 
   AVDictionary* mux_options = nullptr;
   // faststart: after the media data is written, the trailer rewrites the file with the 'moov'
@@ -331,7 +287,7 @@ Mp4Writer::Mp4Writer(const std::string& path, const EncodeOptions& options, bool
   check(ret, m.where() + ": writing the MP4 header");
 }
 
-Mp4Writer::~Mp4Writer() = default;  // an unfinished file is closed, then removed (Impl order)
+Mp4Writer::~Mp4Writer() = default;  // an unfinished file is closed, then discarded (Impl order)
 
 std::int64_t Mp4Writer::framesWritten() const { return impl_->video.next_pts; }
 
@@ -466,37 +422,24 @@ void Mp4Writer::finish() {
   m.encodeVideo(nullptr);  // flush x264's lookahead and B-frames
   if (m.with_audio) m.muxAllAudio();
   check(av_write_trailer(m.format.get()), m.where() + ": writing the MP4 index");
-  check(avio_closep(&m.format->pb), m.where() + ": closing '" + m.temp.path() + "'");
-  commit(m.temp, m.path);
+  check(avio_closep(&m.format->pb), m.where() + ": closing the temporary file");
+  renderFileIo([&] { m.file->commit(); });
   m.finished = true;
 }
 
 // --- RawWriter ------------------------------------------------------------------------------
 
-namespace {
-struct FileCloser {
-  void operator()(std::FILE* f) const { std::fclose(f); }
-};
-}  // namespace
-
 struct RawWriter::Impl {
   std::string path;
   int width = 0, height = 0;
-  TempFile temp;  // before `file`: closed first, then removed
-  std::unique_ptr<std::FILE, FileCloser> file;
+  base::AtomicFile file;  // written frame by frame (no stdio buffering: a frame is one write)
   bool finished = false;
-  Impl(const std::string& p, int w, int h) : path(p), width(w), height(h), temp(partialPath(p)) {}
+  Impl(const std::string& p, int w, int h) : path(p), width(w), height(h), file(p) {}
 };
 
 RawWriter::RawWriter(const std::string& path, int width, int height) {
-  checkWritableTarget(path);
   if (width <= 0 || height <= 0) throw RenderError("raw frames: invalid size");
-  impl_ = std::make_unique<Impl>(path, width, height);
-  impl_->file.reset(std::fopen(impl_->temp.path().c_str(), "wb"));
-  if (!impl_->file) {
-    throw RenderError("cannot open '" + impl_->temp.path() + "' for writing (output '" + path +
-                      "'): " + std::strerror(errno));
-  }
+  impl_ = renderFileIo([&] { return std::make_unique<Impl>(path, width, height); });
 }
 
 RawWriter::~RawWriter() = default;
@@ -509,19 +452,15 @@ void RawWriter::writeVideoFrame(const Image& rgba) {
     throw RenderError("raw frames '" + m.path + "': frame size differs from " +
                       std::to_string(m.width) + "x" + std::to_string(m.height));
   }
-  if (std::fwrite(rgba.rgba.data(), 1, bytes, m.file.get()) != bytes) {
-    throw RenderError("writing '" + m.temp.path() + "': " + std::strerror(errno));
-  }
+  renderFileIo([&] {
+    m.file.write(std::string_view(reinterpret_cast<const char*>(rgba.rgba.data()), bytes));
+  });
 }
 
 void RawWriter::finish() {
   Impl& m = *impl_;
   if (m.finished) throw RenderError("raw frames '" + m.path + "': finish() called twice");
-  std::FILE* f = m.file.release();
-  if (std::fclose(f) != 0) {
-    throw RenderError("closing '" + m.temp.path() + "': " + std::strerror(errno));
-  }
-  commit(m.temp, m.path);
+  renderFileIo([&] { m.file.commit(); });
   m.finished = true;
 }
 

@@ -27,9 +27,10 @@ void validate(const EncodeOptions& options);
 // The x264 preset names accepted by validate(), fastest first.
 const std::vector<std::string>& x264Presets();
 
-// Writes one MP4 file. The data goes to "<dir>/.<name>.partial" beside `path`; finish() renames
-// it to `path`. A writer destroyed without finish() (an exception, a cancelled render) removes
-// the temporary file, so nothing is ever left under `path` that is not complete.
+// Writes one MP4 file. The data goes to a base::AtomicFile (an unnamed temporary in the folder of
+// `path`); finish() puts it in place of `path`. A writer destroyed without finish() (an
+// exception, a cancelled render) discards the temporary, so nothing is ever left under `path`
+// that is not complete, and an existing file there stays as it was.
 //
 // Timestamps: video frame k has pts k in the time base 1/fps (exact, constant frame rate);
 // audio sample n has pts n in 1/audio_rate. Both start at t = 0; the MP4 edit lists hide the
@@ -56,7 +57,7 @@ class Mp4Writer {
   void writeAudio(const std::vector<std::int16_t>& mono, int sample_rate);
 
   // Flushes both encoders, writes the remaining audio and the trailer (the faststart pass moves
-  // the index before the media data), closes and renames the file to `path`.
+  // the index before the media data), closes the file and puts it in place of `path`.
   void finish();
 
   // Number of video frames written so far.
@@ -83,8 +84,5 @@ class RawWriter {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
-
-// "<dir>/.<name>.partial" for `path`: where a file is written before it is renamed to `path`.
-std::string partialPath(const std::string& path);
 
 }  // namespace gesturelab::render

@@ -3,7 +3,6 @@
 #include "render/image.h"
 
 #include <png.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -16,6 +15,7 @@
 #include <vector>
 
 #include "render/error.h"
+#include "render/file_io.h"
 
 namespace gesturelab::render {
 
@@ -79,64 +79,47 @@ std::vector<Span> boxSpans(int src, int dst) {
 
 void writePng(const Image& img, const std::string& path) {
   checkImage(img, "cannot write PNG '" + path + "'");
-  // Temporary file in the destination folder, so that the final rename is atomic.
-  std::string tmpl = path + ".tmp-XXXXXX";
-  std::vector<char> name(tmpl.begin(), tmpl.end());
-  name.push_back('\0');
-  const int fd = mkstemp(name.data());
-  if (fd < 0) {
-    throw RenderError("cannot write PNG '" + path + "': " + std::strerror(errno));
-  }
-  const std::string tmp(name.data());
-  const auto fail = [&](const std::string& why) {
-    std::remove(tmp.c_str());
-    throw RenderError("cannot write PNG '" + path + "': " + why);
-  };
-  // mkstemp creates the file 0600; give the still the permissions any other output gets
-  // (0666 less the umask), so that e.g. the study server's user can read it.
-  const mode_t mask = umask(0);
-  umask(mask);
-  if (fchmod(fd, 0666 & ~mask) != 0) {
-    const std::string why = std::strerror(errno);
-    ::close(fd);
-    fail(why);
-  }
-
-  std::unique_ptr<std::FILE, FileCloser> file(fdopen(fd, "wb"));
-  if (!file) {
-    const std::string why = std::strerror(errno);
-    close(fd);
-    fail(why);
-  }
-  png_image image;
-  std::memset(&image, 0, sizeof image);
-  image.version = PNG_IMAGE_VERSION;
-  image.width = static_cast<png_uint_32>(img.width);
-  image.height = static_cast<png_uint_32>(img.height);
-  image.format = PNG_FORMAT_RGBA;
-  {
-    PngImageGuard guard{&image};
-    if (!png_image_write_to_stdio(&image, file.get(), 0, img.rgba.data(), img.width * 4, nullptr)) {
-      const std::string why = image.message;
-      file.reset();
+  renderFileIo([&] {
+    base::AtomicFile out(path);
+    const auto fail = [&](const std::string& why) {
+      throw RenderError(path, "cannot write PNG: " + why);
+    };
+    // libpng writes to a stdio stream: one over a duplicate of the temporary's descriptor, closed
+    // (and so flushed) before commit().
+    const int fd = ::dup(out.fd());
+    if (fd < 0) fail(std::strerror(errno));
+    std::unique_ptr<std::FILE, FileCloser> file(fdopen(fd, "wb"));
+    if (!file) {
+      const std::string why = std::strerror(errno);
+      ::close(fd);
       fail(why);
     }
-  }
-  if (std::fflush(file.get()) != 0 || std::ferror(file.get())) {
-    const std::string why = std::strerror(errno);
-    file.reset();
-    fail(why);
-  }
-  if (std::fclose(file.release()) != 0) fail(std::strerror(errno));
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail(std::strerror(errno));
+    png_image image;
+    std::memset(&image, 0, sizeof image);
+    image.version = PNG_IMAGE_VERSION;
+    image.width = static_cast<png_uint_32>(img.width);
+    image.height = static_cast<png_uint_32>(img.height);
+    image.format = PNG_FORMAT_RGBA;
+    {
+      PngImageGuard guard{&image};
+      if (!png_image_write_to_stdio(&image, file.get(), 0, img.rgba.data(), img.width * 4,
+                                    nullptr)) {
+        fail(image.message);
+      }
+    }
+    if (std::fflush(file.get()) != 0 || std::ferror(file.get())) fail(std::strerror(errno));
+    if (std::fclose(file.release()) != 0) fail(std::strerror(errno));
+    out.commit();
+  });
 }
 
 Image readPng(const std::string& path) {
+  const std::string bytes = renderFileIo([&] { return base::readFile(path); });
   png_image image;
   std::memset(&image, 0, sizeof image);
   image.version = PNG_IMAGE_VERSION;
   PngImageGuard guard{&image};
-  if (!png_image_begin_read_from_file(&image, path.c_str())) {
+  if (!png_image_begin_read_from_memory(&image, bytes.data(), bytes.size())) {
     throw RenderError("cannot read PNG '" + path + "': " + image.message);
   }
   image.format = PNG_FORMAT_RGBA;

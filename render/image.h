@@ -14,9 +14,9 @@ struct Image {
   std::vector<std::uint8_t> rgba;
 };
 
-// Writes `img` as an 8-bit RGBA PNG. The file is written to a temporary name in the same folder
-// and renamed over `path` when complete, so a failure leaves nothing new on disk. Throws
-// RenderError naming `path` (missing folder, unwritable file, malformed image).
+// Writes `img` as an 8-bit RGBA PNG through a base::AtomicFile: `path` is replaced only when the
+// file is complete, so a failure leaves nothing new on disk. Throws RenderError naming `path`
+// (missing folder, unwritable file, malformed image).
 void writePng(const Image& img, const std::string& path);
 
 // Reads any PNG libpng understands (grey, palette, 16-bit, ...) converted to 8-bit RGBA.

@@ -156,8 +156,7 @@ TEST(EncoderTest, UnwritablePathThrowsAndLeavesNothing) {
   } catch (const RenderError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/x.mp4"), std::string::npos) << e.what();
   }
-  EXPECT_FALSE(std::filesystem::exists("/nonexistent/x.mp4"));
-  EXPECT_FALSE(std::filesystem::exists(partialPath("/nonexistent/x.mp4")));
+  EXPECT_FALSE(std::filesystem::exists("/nonexistent"));
   TempDir dir;
   EXPECT_THROW(Mp4Writer(dir.path().string(), EncodeOptions{}, false), RenderError);  // a folder
   EXPECT_THROW(Mp4Writer(dir.file("missing/x.mp4"), EncodeOptions{}, false), RenderError);
@@ -172,12 +171,32 @@ TEST(EncoderTest, AbandonedWriterLeavesNoFileNorTemporary) {
     o.width = kW;
     o.height = kH;
     Mp4Writer w(path, o, true);
-    EXPECT_TRUE(std::filesystem::exists(partialPath(path)));  // written beside, under a temp name
-    EXPECT_FALSE(std::filesystem::exists(path));
     w.writeAudio(testing::tone(1.0), 16000);
     for (int k = 0; k < 10; ++k) w.writeVideoFrame(testing::gradientFrame(kW, kH, k));
-  }  // no finish()
+    EXPECT_FALSE(std::filesystem::exists(path));  // not there before finish()
+  }                                               // no finish()
   EXPECT_TRUE(dir.entries().empty());
+}
+
+TEST(EncoderTest, FailedFinishLeavesTheTargetAndNoTemporary) {
+  TempDir dir;
+  const std::string path = dir.file("clip.mp4");
+  EncodeOptions o;
+  o.width = kW;
+  o.height = kH;
+  Mp4Writer w(path, o, false);
+  for (int k = 0; k < 3; ++k) w.writeVideoFrame(testing::gradientFrame(kW, kH, k));
+  // A non-empty folder takes the target's name before finish(): putting the file in place fails.
+  std::filesystem::create_directories(dir.path() / "clip.mp4" / "inside");
+  try {
+    w.finish();
+    ADD_FAILURE() << "finish() over a folder succeeded";
+  } catch (const RenderError& e) {
+    EXPECT_EQ(e.subject(), path);
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(dir.entries(), std::vector<std::string>{"clip.mp4"});
+  EXPECT_TRUE(std::filesystem::is_directory(dir.path() / "clip.mp4" / "inside"));
 }
 
 TEST(EncoderTest, ExistingFileIsReplacedOnlyWhenComplete) {
@@ -192,8 +211,10 @@ TEST(EncoderTest, ExistingFileIsReplacedOnlyWhenComplete) {
     w.writeVideoFrame(testing::gradientFrame(kW, kH, 0));
   }
   EXPECT_EQ(testing::fileText(path), "old");
+  EXPECT_EQ(dir.entries(), std::vector<std::string>{"clip.mp4"});
   encodeGradient(path, false);
   EXPECT_NE(testing::fileText(path), "old");
+  EXPECT_EQ(dir.entries(), std::vector<std::string>{"clip.mp4"});
 }
 
 TEST(EncoderTest, MisuseIsAnError) {
@@ -246,12 +267,31 @@ TEST(EncoderTest, RawWriterWritesFramesBackToBack) {
     w.writeVideoFrame(testing::gradientFrame(32, 16, 0));
   }
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"frames.rgba"});
-  EXPECT_THROW(RawWriter("/nonexistent/x.rgba", 32, 16), RenderError);
+  try {
+    RawWriter w("/nonexistent/x.rgba", 32, 16);
+    ADD_FAILURE() << "opened /nonexistent/x.rgba";
+  } catch (const RenderError& e) {
+    EXPECT_EQ(e.subject(), "/nonexistent/x.rgba");
+  }
 }
 
-TEST(EncoderTest, PartialPathIsAHiddenSibling) {
-  EXPECT_EQ(partialPath("/a/b/clip.mp4"), "/a/b/.clip.mp4.partial");
-  EXPECT_EQ(partialPath("clip.mp4"), ".clip.mp4.partial");
+TEST(EncoderTest, RawWriterReplacesAnExistingFileOnlyOnFinish) {
+  TempDir dir;
+  const std::string path = dir.file("frames.rgba");
+  { std::ofstream(path) << "old"; }
+  {
+    RawWriter w(path, 32, 16);
+    w.writeVideoFrame(testing::gradientFrame(32, 16, 0));
+    EXPECT_EQ(testing::fileText(path), "old");
+  }  // abandoned
+  EXPECT_EQ(testing::fileText(path), "old");
+  {
+    RawWriter w(path, 32, 16);
+    w.writeVideoFrame(testing::gradientFrame(32, 16, 0));
+    w.finish();
+  }
+  EXPECT_EQ(testing::fileText(path).size(), 32u * 16 * 4);
+  EXPECT_EQ(dir.entries(), std::vector<std::string>{"frames.rgba"});
 }
 
 }  // namespace

@@ -84,7 +84,7 @@ TEST_F(ImageTest, PngRoundTripKeepsEveryByte) {
 }
 
 TEST_F(ImageTest, PngGetsTheUsualPermissions) {
-  // Like every other output (0666 less the umask), not mkstemp's 0600.
+  // Like every other output (0666 less the umask).
   const mode_t old = umask(022);
   const std::string path = (dir_ / "perm.png").string();
   writePng(solid(4, 4, 9, 9, 9), path);
@@ -107,8 +107,8 @@ TEST_F(ImageTest, WritingIntoAMissingFolderThrowsAndLeavesNothing) {
   EXPECT_TRUE(listing().empty());
 }
 
-TEST_F(ImageTest, AFailedRenameLeavesNoTemporaryFile) {
-  // The target is a non-empty folder: the temporary file is written, the rename fails.
+TEST_F(ImageTest, AFolderAtTheTargetLeavesNoTemporaryFile) {
+  // The target is a non-empty folder: refused, and nothing is left beside it.
   fs::create_directories(dir_ / "taken" / "inside");
   EXPECT_THROW(writePng(solid(4, 4, 1, 1, 1), (dir_ / "taken").string()), RenderError);
   EXPECT_EQ(listing(), std::vector<std::string>{"taken"});
@@ -128,6 +128,13 @@ TEST_F(ImageTest, MalformedImagesAndFilesAreRenderErrors) {
     FAIL() << "expected RenderError";
   } catch (const RenderError& e) {
     EXPECT_NE(std::string(e.what()).find(missing), std::string::npos) << e.what();
+    EXPECT_EQ(e.subject(), missing);
+  }
+  try {
+    readPng(dir_.string());
+    FAIL() << "expected RenderError";
+  } catch (const RenderError& e) {
+    EXPECT_EQ(e.subject(), dir_.string());
   }
   const std::string text = (dir_ / "text.png").string();
   std::ofstream(text) << "not a png";
