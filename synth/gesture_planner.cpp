@@ -36,7 +36,213 @@ std::array<bool, 2> handsUsed(Handedness h) {
   return {true, false};
 }
 
-constexpr Side kSides[2] = {Side::Right, Side::Left};
+// The agent's settings the planning steps read: `expr` as given, `nominal` the agent's generic
+// execution (spc = tmp = 0) on which the choice of gestures and repeats is made.
+struct PlanSettings {
+  const AgentProfile& agent;
+  const Expressivity& expr;
+  Expressivity nominal;
+};
+
+PlanSettings planSettings(const AgentProfile& agent, const Expressivity& expr) {
+  // Which gestures are performed is decided on the agent's generic execution (spc = tmp = 0):
+  // Spatial and Temporal Extent change how a gesture is performed, not whether it is.
+  PlanSettings ps{agent, expr, expr};
+  ps.nominal.spc = 0.0;
+  ps.nominal.tmp = 0.0;
+  return ps;
+}
+
+// Step 1, Overall Activation filter and prototype matching (GesturePlanner, §5.3): one candidate
+// per tag that passes the filter, matches a prototype and has a spoken affiliate, concretized per
+// hand with its stroke durations; sorted by stroke end (stable: ties keep the tag order).
+std::vector<PlannedGesture> matchCandidates(const Apml& apml, const SpeechTiming& speech,
+                                            const Lexicon& lexicon, const PlanSettings& ps) {
+  std::vector<PlannedGesture> candidates;
+  for (int i = 0; i < static_cast<int>(apml.tags.size()); ++i) {
+    const ApmlTag& tag = apml.tags[i];
+    if (!passesActivation(tag, ps.expr.oac)) continue;
+    const GesturePrototype* proto = lexicon.match(tag);
+    if (proto == nullptr) continue;
+    const int word = affiliateWord(apml, i);
+    if (word < 0 || word >= static_cast<int>(speech.words.size())) continue;
+    const SpokenWord& w = speech.words[word];
+    if (w.end <= w.start) continue;  // a silent token carries no accent
+    PlannedGesture g;
+    g.prototype = proto;
+    g.tag = i;
+    g.affiliate_word = word;
+    g.intensity = tag.intensity;
+    g.stroke_end = w.stress_time;
+    g.uses = handsUsed(proto->hands);
+    for (int s = 0; s < 2; ++s)
+      if (g.uses[s]) g.keys[s] = concretize(*proto, kSides[s], ps.agent, ps.expr);
+    g.stroke_duration = 0;
+    g.nominal_stroke_duration = 0;
+    for (int s = 0; s < 2; ++s) {
+      if (!g.uses[s]) continue;
+      g.stroke_duration = std::max(g.stroke_duration, strokeDuration(g.keys[s], ps.agent, ps.expr));
+      g.nominal_stroke_duration =
+          std::max(g.nominal_stroke_duration,
+                   strokeDuration(concretize(*proto, kSides[s], ps.agent, ps.nominal), ps.agent,
+                                  ps.nominal));
+    }
+    candidates.push_back(std::move(g));
+  }
+  std::stable_sort(
+      candidates.begin(), candidates.end(),
+      [](const PlannedGesture& a, const PlannedGesture& b) { return a.stroke_end < b.stroke_end; });
+  return candidates;
+}
+
+// Step 2, selection by hand availability: drops the candidates (sorted by stroke end) that
+// cannot be performed. A hand is busy until the previous stroke end plus the minimal hold; the
+// next stroke must start after it with a minimal preparation (judged on the generic timing; the
+// MotorPlanner shortens a slower stroke that would not fit). Earlier gestures win (they are
+// already under way).
+std::vector<PlannedGesture> selectByHandAvailability(std::vector<PlannedGesture> candidates) {
+  std::vector<PlannedGesture> selected;
+  std::array<double, 2> busy_until{0.0, 0.0};
+  for (PlannedGesture& g : candidates) {
+    const double stroke_start = g.stroke_end - g.nominal_stroke_duration;
+    bool fits = stroke_start >= kMinPreparation * 0.5;
+    for (int s = 0; s < 2; ++s)
+      if (g.uses[s] && stroke_start < busy_until[s] + kMinPreparation) fits = false;
+    if (!fits) continue;
+    for (int s = 0; s < 2; ++s)
+      if (g.uses[s]) busy_until[s] = g.stroke_end + kMinHold;
+    selected.push_back(std::move(g));
+  }
+  return selected;
+}
+
+// The next gesture of `gestures` that uses hand s after gesture i, or -1.
+int nextOnHand(const std::vector<PlannedGesture>& gestures, int i, int s) {
+  for (int j = i + 1; j < static_cast<int>(gestures.size()); ++j)
+    if (gestures[j].uses[s]) return j;
+  return -1;
+}
+
+// Whether a repeat of g's stroke with amplitude f, ending at t (s), has time for its return and
+// stroke after `prev` (s) plus the minimal hold; with `generic`, on the agent's generic timing
+// (spc = tmp = 0).
+bool repeatFits(const PlannedGesture& g, double t, double prev, double f, const PlanSettings& ps,
+                bool generic) {
+  double need = 0;
+  for (int s = 0; s < 2; ++s) {
+    if (!g.uses[s]) continue;
+    const RepeatTiming rt =
+        generic ? repeatTiming(concretize(*g.prototype, kSides[s], ps.agent, ps.nominal), f,
+                               ps.agent, ps.nominal)
+                : repeatTiming(g.keys[s], f, ps.agent, ps.expr);
+    need = std::max(need, rt.stroke + rt.back);
+  }
+  return t - need >= prev + kMinHold;
+}
+
+// Step 3a, superposition of beats (§5.1: "a beat superimposed onto the post-stroke hold of the
+// deictic gesture"): each beat that directly follows gesture i on the same hand(s) within the
+// horizon is removed from `gestures` and returned as a repetition of gesture i's stroke, with the
+// largest amplitude of kRepeatAmplitudes that fits in time; the first beat that fits none stops
+// the superposition. Like the choice of gestures, this is decided on the generic timing (the
+// MotorPlanner squeezes a slower repeat into the time there is).
+std::vector<Repetition> superimposeBeats(std::vector<PlannedGesture>& gestures, int i,
+                                         double horizon, const PlanSettings& ps) {
+  const PlannedGesture& g = gestures[i];
+  std::vector<Repetition> superimposed;
+  while (i + 1 < static_cast<int>(gestures.size())) {
+    const PlannedGesture& b = gestures[i + 1];
+    const bool same_hands = (!b.uses[0] || g.uses[0]) && (!b.uses[1] || g.uses[1]);
+    if (!isBeat(*b.prototype) || !same_hands || b.stroke_end > g.stroke_end + horizon + kEps) break;
+    const double prev = superimposed.empty() ? g.stroke_end : superimposed.back().t;
+    double amplitude = 0;
+    for (double f : kRepeatAmplitudes) {
+      if (repeatFits(g, b.stroke_end, prev, f, ps, true)) {
+        amplitude = f;
+        break;
+      }
+    }
+    if (amplitude == 0) break;
+    superimposed.push_back({b.stroke_end, amplitude});
+    gestures.erase(gestures.begin() + i + 1);
+  }
+  return superimposed;
+}
+
+// Latest stroke end (s) for a full repeat of gesture i: within the horizon, and early enough
+// that the next gesture on each of its hands keeps its preparation and the hold before it.
+double repetitionLimit(const std::vector<PlannedGesture>& gestures, int i, double horizon) {
+  const PlannedGesture& g = gestures[i];
+  double limit = g.stroke_end + horizon;
+  for (int s = 0; s < 2; ++s) {
+    if (!g.uses[s]) continue;
+    if (const int j = nextOnHand(gestures, i, s); j >= 0)
+      limit = std::min(
+          limit, gestures[j].stroke_end - gestures[j].stroke_duration - kMinPreparation - kMinHold);
+  }
+  return limit;
+}
+
+// Step 3b, stroke expansion (§5.3 Repetition): fills g.repetitions in time order with the
+// superimposed beats and with full repeats whose stroke ends fall on the stressed syllables
+// after the affiliate, up to `limit` (s), as long as each repeat has time to return to the
+// stroke start and leaves every superimposed beat its time.
+void expandStroke(PlannedGesture& g, const std::vector<Repetition>& superimposed, double limit,
+                  const SpeechTiming& speech, const PlanSettings& ps) {
+  // A full repeat on another stressed syllable must leave each superimposed beat its time.
+  auto blocksSuperimposed = [&](double t) {
+    for (const Repetition& b : superimposed)
+      if (b.t > t + kEps && !repeatFits(g, b.t, t, b.amplitude, ps, true)) return true;
+    return false;
+  };
+  double last = g.stroke_end;
+  size_t next_beat = 0;
+  for (const Syllable& syl : speech.syllables) {
+    const double t = syl.vowel_onset;
+    if (next_beat < superimposed.size() && t >= superimposed[next_beat].t - kEps) {
+      g.repetitions.push_back(superimposed[next_beat]);
+      last = superimposed[next_beat++].t;
+      continue;
+    }
+    if (syl.stress < 1 || syl.word == g.affiliate_word) continue;
+    if (t <= g.stroke_end + kEps) continue;
+    if (t > limit + kEps) break;
+    if (!repeatFits(g, t, last, 1.0, ps, false) || blocksSuperimposed(t)) continue;
+    g.repetitions.push_back({t, 1.0});
+    last = t;
+  }
+  for (; next_beat < superimposed.size(); ++next_beat)
+    g.repetitions.push_back(superimposed[next_beat]);
+}
+
+// Step 4, rest phases with the Fluidity threshold (§5.3): after a gesture a hand retracts to
+// rest only if the pause before its next gesture reaches the threshold and leaves time to get
+// there; below it, the hold flows straight into the next preparation. After the last gesture of
+// a hand it always retracts. `rest_target`: the wrist's rest position per hand, world, metres.
+void scheduleRests(GesturePlan& plan, const glm::dvec3 (&rest_target)[2], const PlanSettings& ps) {
+  const AgentProfile& agent = ps.agent;
+  for (int i = 0; i < static_cast<int>(plan.gestures.size()); ++i) {
+    PlannedGesture& g = plan.gestures[i];
+    const double last_end = g.repetitions.empty() ? g.stroke_end : g.repetitions.back().t;
+    for (int s = 0; s < 2; ++s) {
+      g.retract[s] = true;
+      if (!g.uses[s]) continue;
+      const int j = nextOnHand(plan.gestures, i, s);
+      if (j < 0) continue;
+      const GestureKeys& k = g.keys[s];
+      const double hold_end = last_end + agent.post_stroke_hold;
+      const double to_rest = fittsTime(agent, fittsB(agent, ps.expr.tmp),
+                                       glm::length(k.frames.back().target - rest_target[s]));
+      // Latest time the hand must leave for gesture j: its stroke start minus a preparation
+      // from rest.
+      const PlannedGesture& n = plan.gestures[j];
+      const double must_leave_by = n.stroke_end - n.stroke_duration -
+                                   preparationDuration(n.keys[s], rest_target[s], agent, ps.expr);
+      const double pause = must_leave_by - hold_end;
+      g.retract[s] = pause >= plan.retract_threshold && pause >= to_rest;
+    }
+  }
+}
 
 }  // namespace
 
@@ -60,186 +266,24 @@ double repetitionHorizon(const AgentProfile& agent, double rep) {
 
 GesturePlan planGestures(const Apml& apml, const SpeechTiming& speech, const Lexicon& lexicon,
                          const AgentProfile& agent, const Expressivity& expr) {
+  const PlanSettings ps = planSettings(agent, expr);
   GesturePlan plan;
   plan.retract_threshold = retractThreshold(agent, expr.flt);
   plan.horizon = repetitionHorizon(agent, expr.rep);
-
-  // Which gestures are performed is decided on the agent's generic execution (spc = tmp = 0):
-  // Spatial and Temporal Extent change how a gesture is performed, not whether it is.
-  Expressivity nominal = expr;
-  nominal.spc = 0.0;
-  nominal.tmp = 0.0;
-
-  // 1. Overall Activation filter and prototype matching (GesturePlanner, §5.3).
-  std::vector<PlannedGesture> candidates;
-  for (int i = 0; i < static_cast<int>(apml.tags.size()); ++i) {
-    const ApmlTag& tag = apml.tags[i];
-    if (!passesActivation(tag, expr.oac)) continue;
-    const GesturePrototype* proto = lexicon.match(tag);
-    if (proto == nullptr) continue;
-    const int word = affiliateWord(apml, i);
-    if (word < 0 || word >= static_cast<int>(speech.words.size())) continue;
-    const SpokenWord& w = speech.words[word];
-    if (w.end <= w.start) continue;  // a silent token carries no accent
-    PlannedGesture g;
-    g.prototype = proto;
-    g.tag = i;
-    g.affiliate_word = word;
-    g.intensity = tag.intensity;
-    g.stroke_end = w.stress_time;
-    g.uses = handsUsed(proto->hands);
-    for (int s = 0; s < 2; ++s)
-      if (g.uses[s]) g.keys[s] = concretize(*proto, kSides[s], agent, expr);
-    g.stroke_duration = 0;
-    g.nominal_stroke_duration = 0;
-    for (int s = 0; s < 2; ++s) {
-      if (!g.uses[s]) continue;
-      g.stroke_duration = std::max(g.stroke_duration, strokeDuration(g.keys[s], agent, expr));
-      g.nominal_stroke_duration =
-          std::max(g.nominal_stroke_duration,
-                   strokeDuration(concretize(*proto, kSides[s], agent, nominal), agent, nominal));
-    }
-    candidates.push_back(std::move(g));
-  }
-  std::stable_sort(
-      candidates.begin(), candidates.end(),
-      [](const PlannedGesture& a, const PlannedGesture& b) { return a.stroke_end < b.stroke_end; });
-
-  // 2. Drop gestures that cannot be performed: a hand is busy until the previous stroke end
-  // plus the minimal hold; the next stroke must start after it with a minimal preparation
-  // (judged on the generic timing; the MotorPlanner shortens a slower stroke that would not fit).
-  // Earlier gestures win (they are already under way).
-  std::array<double, 2> busy_until{0.0, 0.0};
-  for (PlannedGesture& g : candidates) {
-    const double stroke_start = g.stroke_end - g.nominal_stroke_duration;
-    bool fits = stroke_start >= kMinPreparation * 0.5;
-    for (int s = 0; s < 2; ++s)
-      if (g.uses[s] && stroke_start < busy_until[s] + kMinPreparation) fits = false;
-    if (!fits) continue;
-    for (int s = 0; s < 2; ++s)
-      if (g.uses[s]) busy_until[s] = g.stroke_end + kMinHold;
-    plan.gestures.push_back(std::move(g));
-  }
-
+  plan.gestures = selectByHandAvailability(matchCandidates(apml, speech, lexicon, ps));
   const glm::dvec3 rest_target[2] = {
       concretize(lexicon.rest(), Side::Right, agent, expr, true).frames.at(0).target,
       concretize(lexicon.rest(), Side::Left, agent, expr, true).frames.at(0).target};
-
-  // The next gesture that uses hand s after gesture i, or -1.
-  auto nextOnHand = [&](int i, int s) {
-    for (int j = i + 1; j < static_cast<int>(plan.gestures.size()); ++j)
-      if (plan.gestures[j].uses[s]) return j;
-    return -1;
-  };
-  // Latest time a hand must leave for gesture j (its stroke start minus a preparation from rest).
-  auto mustLeaveBy = [&](int j, int s) {
-    const PlannedGesture& n = plan.gestures[j];
-    return n.stroke_end - n.stroke_duration -
-           preparationDuration(n.keys[s], rest_target[s], agent, expr);
-  };
-
-  // 3. Repetition by stroke expansion (§5.3): the stroke repeats so that successive stroke ends
-  // fall on the stressed syllables after the affiliate, within the horizon, as long as each
-  // repeat has time to return to the stroke start and the next gesture is not delayed.
+  // Step 3, repetition by stroke expansion (§5.3), gesture by gesture.
   if (plan.horizon > 0.0) {
     for (int i = 0; i < static_cast<int>(plan.gestures.size()); ++i) {
-      PlannedGesture& g = plan.gestures[i];
-      // A repeat of amplitude f ending at t needs its return and stroke after `prev`; with
-      // `generic`, on the agent's generic timing (spc = tmp = 0).
-      auto fitsAfter = [&](double t, double prev, double f, bool generic = false) {
-        double need = 0;
-        for (int s = 0; s < 2; ++s) {
-          if (!g.uses[s]) continue;
-          const RepeatTiming rt =
-              generic ? repeatTiming(concretize(*g.prototype, kSides[s], agent, nominal), f, agent,
-                                     nominal)
-                      : repeatTiming(g.keys[s], f, agent, expr);
-          need = std::max(need, rt.stroke + rt.back);
-        }
-        return t - need >= prev + kMinHold;
-      };
-      // Superposition (§5.1: "a beat superimposed onto the post-stroke hold of the deictic
-      // gesture"): a beat that directly follows on the same hand(s) within the horizon is
-      // performed as a repetition of this gesture's stroke — with the largest amplitude that fits
-      // in time — instead of as a gesture of its own. Like the choice of gestures, this is decided
-      // on the generic timing (the MotorPlanner squeezes a slower repeat into the time there is).
-      std::vector<Repetition> superimposed;
-      while (i + 1 < static_cast<int>(plan.gestures.size())) {
-        const PlannedGesture& b = plan.gestures[i + 1];
-        const bool same_hands = (!b.uses[0] || g.uses[0]) && (!b.uses[1] || g.uses[1]);
-        if (!isBeat(*b.prototype) || !same_hands ||
-            b.stroke_end > g.stroke_end + plan.horizon + kEps)
-          break;
-        const double prev = superimposed.empty() ? g.stroke_end : superimposed.back().t;
-        double amplitude = 0;
-        for (double f : {1.0, 0.6, 0.4, 0.25, 0.15}) {
-          if (fitsAfter(b.stroke_end, prev, f, true)) {
-            amplitude = f;
-            break;
-          }
-        }
-        if (amplitude == 0) break;
-        superimposed.push_back({b.stroke_end, amplitude});
-        plan.gestures.erase(plan.gestures.begin() + i + 1);
-      }
-      double limit = g.stroke_end + plan.horizon;
-      for (int s = 0; s < 2; ++s) {
-        if (!g.uses[s]) continue;
-        if (const int j = nextOnHand(i, s); j >= 0)
-          limit = std::min(limit, plan.gestures[j].stroke_end - plan.gestures[j].stroke_duration -
-                                      kMinPreparation - kMinHold);
-      }
-      // A full repeat on another stressed syllable must leave each superimposed beat its time.
-      auto blocksSuperimposed = [&](double t) {
-        for (const Repetition& b : superimposed)
-          if (b.t > t + kEps && !fitsAfter(b.t, t, b.amplitude, true)) return true;
-        return false;
-      };
-      double last = g.stroke_end;
-      size_t next_beat = 0;
-      for (const Syllable& syl : speech.syllables) {
-        const double t = syl.vowel_onset;
-        if (next_beat < superimposed.size() && t >= superimposed[next_beat].t - kEps) {
-          g.repetitions.push_back(superimposed[next_beat]);
-          last = superimposed[next_beat++].t;
-          continue;
-        }
-        if (syl.stress < 1 || syl.word == g.affiliate_word) continue;
-        if (t <= g.stroke_end + kEps) continue;
-        if (t > limit + kEps) break;
-        if (!fitsAfter(t, last, 1.0) || blocksSuperimposed(t)) continue;
-        g.repetitions.push_back({t, 1.0});
-        last = t;
-      }
-      for (; next_beat < superimposed.size(); ++next_beat) {
-        g.repetitions.push_back(superimposed[next_beat]);
-        last = superimposed[next_beat].t;
-      }
-      for (int s = 0; s < 2; ++s)
-        if (g.uses[s]) busy_until[s] = std::max(busy_until[s], last + kMinHold);
+      const std::vector<Repetition> superimposed =
+          superimposeBeats(plan.gestures, i, plan.horizon, ps);
+      const double limit = repetitionLimit(plan.gestures, i, plan.horizon);
+      expandStroke(plan.gestures[i], superimposed, limit, speech, ps);
     }
   }
-
-  // 4. Rest phases with the Fluidity threshold (§5.3): after a gesture a hand retracts to rest
-  // only if the pause before its next gesture reaches the threshold and leaves time to get
-  // there; below it, the hold flows straight into the next preparation. After the last gesture
-  // of a hand it always retracts.
-  for (int i = 0; i < static_cast<int>(plan.gestures.size()); ++i) {
-    PlannedGesture& g = plan.gestures[i];
-    const double last_end = g.repetitions.empty() ? g.stroke_end : g.repetitions.back().t;
-    for (int s = 0; s < 2; ++s) {
-      g.retract[s] = true;
-      if (!g.uses[s]) continue;
-      const int j = nextOnHand(i, s);
-      if (j < 0) continue;
-      const GestureKeys& k = g.keys[s];
-      const double hold_end = last_end + agent.post_stroke_hold;
-      const double to_rest = fittsTime(agent, fittsB(agent, expr.tmp),
-                                       glm::length(k.frames.back().target - rest_target[s]));
-      const double pause = mustLeaveBy(j, s) - hold_end;
-      g.retract[s] = pause >= plan.retract_threshold && pause >= to_rest;
-    }
-  }
+  scheduleRests(plan, rest_target, ps);
   return plan;
 }
 

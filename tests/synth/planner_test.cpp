@@ -1,11 +1,13 @@
 // GesturePlanner and MotorPlanner: the §5.3 formulas exactly as docs/design.md states them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "synth/gesture_planner.h"
 #include "synth/ik.h"
 #include "synth/motor_planner.h"
+#include "synth/planning.h"
 #include "synth/sectors.h"
 #include "tests/synth/test_support.h"
 
@@ -160,6 +162,10 @@ TEST(GesturePlanner, RepetitionsLandOnStressedSyllablesWithinHorizon) {
           for (const Syllable& s : u.speech.syllables)
             on_stress = on_stress || (s.stress >= 1 && std::abs(s.vowel_onset - r) < 1e-12);
           EXPECT_TRUE(on_stress) << name << ": repetition at " << r;
+          // A full repeat, or a superimposed beat at one of the ladder's amplitudes.
+          EXPECT_NE(std::find(kRepeatAmplitudes.begin(), kRepeatAmplitudes.end(), rep.amplitude),
+                    kRepeatAmplitudes.end())
+              << name << ": repetition at " << r << " has amplitude " << rep.amplitude;
           prev = r;
         }
       }
@@ -179,8 +185,11 @@ TEST(GesturePlanner, BeatIsSuperimposedOnTheDeicticHold) {
     EXPECT_EQ(g.prototype->name, "deictic_you");
     ASSERT_EQ(g.repetitions.size(), 1u);
     EXPECT_DOUBLE_EQ(g.repetitions[0].t, second_you);
-    EXPECT_GT(g.repetitions[0].amplitude, 0.0);
-    EXPECT_LE(g.repetitions[0].amplitude, 1.0);
+    // Superimposed with one of the ladder's amplitudes (§5.1, §5.3).
+    const double f = g.repetitions[0].amplitude;
+    EXPECT_NE(std::find(kRepeatAmplitudes.begin(), kRepeatAmplitudes.end(), f),
+              kRepeatAmplitudes.end())
+        << f;
     const Animation a = testing::synthesizeBuiltin("fig2", e);
     ASSERT_EQ(a.gestures.size(), 1u);
     EXPECT_EQ(a.gestures[0].stroke_ends.size(), 2u);

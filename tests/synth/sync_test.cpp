@@ -9,6 +9,7 @@
 
 #include "synth/gesture_planner.h"
 #include "synth/motor_planner.h"
+#include "synth/planning.h"
 #include "tests/synth/test_support.h"
 
 namespace gesturelab::synth {

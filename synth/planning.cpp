@@ -1,0 +1,99 @@
+#include "synth/planning.h"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <optional>
+
+#include "synth/ik.h"
+#include "synth/sectors.h"
+
+namespace gesturelab::synth {
+namespace {
+
+const HandPose& poseFor(const KeyFrame& f, Side side, const GesturePrototype& proto) {
+  const std::optional<HandPose>& p = side == Side::Right ? f.right : f.left;
+  if (!p) {
+    throw SynthError(f.loc, "gesture '" + proto.name + "' has no " +
+                                (side == Side::Right ? "right" : "left") + "-hand pose here");
+  }
+  return *p;
+}
+
+}  // namespace
+
+GestureKeys concretize(const GesturePrototype& proto, Side side, const AgentProfile& agent,
+                       const Expressivity& expr, bool rest) {
+  GestureKeys keys;
+  const FingerCurl fist = fingerCurl(HandSpec{HandForm::Fist, ThumbForm::Default, false});
+  // docs/design.md PWR: the fist blend weight is max(0, pwr) for hand shapes not marked :fixed.
+  const double fist_weight = rest ? 0.0 : std::max(0.0, expr.pwr);
+  for (const KeyFrame& f : proto.frames) {
+    const HandPose& hp = poseFor(f, side, proto);
+    KeyPose k;
+    k.type = f.type;
+    k.target = handToWorld(armTargetRelative(hp.arm, agent, rest ? 0.0 : expr.spc, !rest), side,
+                           agent.body);
+    const double theta = hp.swivel.value_or(agent.default_swivel);
+    k.swivel = rest ? theta : spcSwivel(theta, expr.spc);  // §5.3, MotorPlanner stage
+    k.orientation = glm::quat_cast(handOrientation(
+        side, directionVector(hp.wrist.finger_base, side), directionVector(hp.wrist.palm, side)));
+    k.curl = fingerCurl(hp.hand);
+    if (!hp.hand.fixed)
+      for (int i = 0; i < 5; ++i) k.curl[i] += fist_weight * (fist[i] - k.curl[i]);
+    k.noise = hp.add_noise;
+    keys.frames.push_back(k);
+  }
+  if (rest) {
+    keys.stroke_begin = keys.stroke_end = 0;
+  } else {
+    keys.stroke_begin = proto.strokeBegin();
+    keys.stroke_end = proto.strokeEnd();
+  }
+  return keys;
+}
+
+double fittsB(const AgentProfile& agent, double tmp) {
+  // docs/design.md: b = (1 - 0.2 tmp) 10^-1 (the paper's §5.3 sign flipped so that tmp = +1 speeds
+  // up strokes as §5.4 and the evaluation use it); 0.2 and 10^-1 are agent-profile values.
+  return (1.0 - agent.tmp_gain * tmp) * agent.fitts_b0;
+}
+
+double fittsTime(const AgentProfile& agent, double b, double distance_m) {
+  // §5.3: T = a + b log2(||x_n - x_{n+1}|| + 1), distances in centimetres (docs/design.md).
+  return agent.fitts_a + b * std::log2(distance_m * 100.0 + 1.0);
+}
+
+double strokeDuration(const GestureKeys& g, const AgentProfile& agent, const Expressivity& expr) {
+  const double b = fittsB(agent, expr.tmp) * agent.stroke_speedup;
+  double t = 0;
+  for (int i = g.stroke_begin; i < g.stroke_end; ++i)
+    t += fittsTime(agent, b, glm::length(g.frames[i + 1].target - g.frames[i].target));
+  return t;
+}
+
+double preparationDuration(const GestureKeys& g, const glm::dvec3& from, const AgentProfile& agent,
+                           const Expressivity& expr) {
+  const double b = fittsB(agent, expr.tmp);
+  double t = 0;
+  glm::dvec3 p = from;
+  for (int i = 0; i <= g.stroke_begin; ++i) {
+    t += fittsTime(agent, b, glm::length(g.frames[i].target - p));
+    p = g.frames[i].target;
+  }
+  return t;
+}
+
+RepeatTiming repeatTiming(const GestureKeys& g, double amplitude, const AgentProfile& agent,
+                          const Expressivity& expr) {
+  const double b = fittsB(agent, expr.tmp);
+  const double chord = glm::length(g.frames[g.stroke_end].target - g.frames[g.stroke_begin].target);
+  if (amplitude >= 1.0) return {strokeDuration(g, agent, expr), fittsTime(agent, b, chord)};
+  // A partial repeat is a beat: its return belongs to it and is as quick as the stroke.
+  const double d = amplitude * chord;
+  return {fittsTime(agent, b * agent.stroke_speedup, d),
+          fittsTime(agent, b * agent.stroke_speedup, d)};
+}
+
+}  // namespace gesturelab::synth

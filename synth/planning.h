@@ -1,0 +1,102 @@
+// What the GesturePlanner and the MotorPlanner share (§4, §5.3): concretized key poses, the
+// Fitts timing of their phases, stroke-expansion timing, the plan one hands to the other, and
+// the planning constants. Neither planner includes the other; both include this header.
+#pragma once
+
+#include <array>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/vec3.hpp>
+#include <vector>
+
+#include "synth/agent.h"
+#include "synth/expressivity.h"
+#include "synth/gesture_lang.h"
+#include "synth/skeleton.h"
+
+namespace gesturelab::synth {
+
+// Planning constants shared by the GesturePlanner and the MotorPlanner.
+inline constexpr double kMinHold = 0.08;         // s: a stroke end is held at least this long
+inline constexpr double kMinPreparation = 0.12;  // s: the shortest preparation we accept
+
+// The amplitudes tried, largest first, for a beat superimposed on the previous gesture's hold
+// as a repetition of its stroke (§5.1, §5.3): the first that fits in time is used (1 = the whole
+// stroke again; see repeatTiming for what a smaller one does).
+inline constexpr std::array<double, 5> kRepeatAmplitudes = {1.0, 0.6, 0.4, 0.25, 0.15};
+
+// The hands in track order: [0] right, [1] left.
+inline constexpr Side kSides[2] = {Side::Right, Side::Left};
+
+// One hand's key pose, concrete.
+struct KeyPose {
+  FrameType type = FrameType::Stroke;
+  glm::dvec3 target{0.0};              // wrist target, world, metres (after spc scaling)
+  double swivel = 0;                   // radians (after the spc swivel formula)
+  glm::dquat orientation{1, 0, 0, 0};  // hand world orientation (rest frame -> world)
+  FingerCurl curl{};                   // after the power fist blend
+  bool noise = false;                  // ADDNOISE
+};
+
+// A prototype concretized for one hand: one KeyPose per prototype frame.
+struct GestureKeys {
+  std::vector<KeyPose> frames;
+  int stroke_begin = 0, stroke_end = 0;  // indices into frames
+};
+
+// `rest` selects the unscaled rest-pose behaviour (no spc, no power).
+GestureKeys concretize(const GesturePrototype& proto, Side side, const AgentProfile& agent,
+                       const Expressivity& expr, bool rest = false);
+
+// §5.3 Temporal Extent (docs/design.md): T = a + b log2(d_cm + 1) with d in centimetres and
+// b = (1 - tmp_gain * tmp) * b0, so that positive tmp is faster.
+double fittsB(const AgentProfile& agent, double tmp);
+double fittsTime(const AgentProfile& agent, double b, double distance_m);
+
+// Durations of the phases of a concretized gesture, seconds.
+// Stroke: sum over the stroke's key segments with b * stroke_speedup (only the stroke is sped
+// up by the stroke accent). Preparation: from `from` to the first frame, then the pre-stroke
+// frames, with plain b.
+double strokeDuration(const GestureKeys& g, const AgentProfile& agent, const Expressivity& expr);
+double preparationDuration(const GestureKeys& g, const glm::dvec3& from, const AgentProfile& agent,
+                           const Expressivity& expr);
+
+// Stroke expansion (§5.3 Repetition): the timing of a repeated stroke of amplitude f in (0, 1].
+// f = 1 repeats the whole stroke through all its keys; f < 1 returns only the fraction f of the
+// way from the stroke end towards the stroke start (along the chord) and strikes again from
+// there: a beat superimposed on the hold (§5.1), whose return is timed like its stroke.
+struct RepeatTiming {
+  double stroke = 0;  // s, the repeated stroke (with the stroke speed-up)
+  double back = 0;    // s, the return towards the stroke start before it
+};
+RepeatTiming repeatTiming(const GestureKeys& g, double amplitude, const AgentProfile& agent,
+                          const Expressivity& expr);
+
+// One repeated stroke (stroke expansion, §5.3): its stroke end and amplitude (1 = the whole
+// stroke; less for a beat superimposed on the hold, see repeatTiming).
+struct Repetition {
+  double t = 0;  // seconds, on a stressed syllable
+  double amplitude = 1.0;
+};
+
+struct PlannedGesture {
+  const GesturePrototype* prototype = nullptr;
+  int tag = -1;             // index into Apml::tags
+  int affiliate_word = -1;  // index into speech words
+  double intensity = 0.5;
+  double stroke_end = 0;                    // seconds: onset of the affiliate's stressed vowel
+  std::vector<Repetition> repetitions;      // later strokes (stroke expansion), in time order
+  std::array<bool, 2> uses{false, false};   // [0] right, [1] left
+  std::array<bool, 2> retract{true, true};  // per hand: retract to rest after this gesture
+  std::array<GestureKeys, 2> keys;          // concretized per hand (empty if unused)
+  double stroke_duration = 0;               // seconds (Fitts, with this setting's tmp and spc)
+  double nominal_stroke_duration = 0;       // seconds, with spc = tmp = 0 (used for selection)
+};
+
+// The GesturePlanner's output, the MotorPlanner's input.
+struct GesturePlan {
+  std::vector<PlannedGesture> gestures;  // in time order
+  double retract_threshold = 0;          // seconds, the fluidity threshold used
+  double horizon = 0;                    // seconds, the repetition horizon used
+};
+
+}  // namespace gesturelab::synth
