@@ -226,6 +226,14 @@ class Parser {
   void header(const Line& l);
   void startFrame(const Line& l);
   void frameLine(const Line& l);
+  void frameType(const Line& l);
+  void handBlock(const Line& l);
+  void armSectors(const Line& l);
+  void armPosition(const Line& l);
+  void handShape(const Line& l);
+  void wristDirections(const Line& l);
+  void swivelAngle(const Line& l);
+  void addNoise(const Line& l);
   void endFrame(const Line& l);
   void validate();
 
@@ -369,200 +377,251 @@ void Parser::startFrame(const Line& l) {
   }
 }
 
+// FRAMETYPE <type>: the frame type (once per frame).
+void Parser::frameType(const Line& l) {
+  const Token& kw = l.tokens[0];
+  if (frame_.type)
+    fail(l, kw,
+         "duplicate FRAMETYPE in this frame (first at line " + std::to_string(frame_.type_line) +
+             ")");
+  expectCount(l, 1, "one frame type");
+  auto t = lookup(kFrameTypes, l.tokens[1].text);
+  if (!t)
+    fail(l, l.tokens[1],
+         "unknown frame type '" + std::string(l.tokens[1].text) + "' (expected " +
+             alternatives(kFrameTypes) + ")");
+  frame_.type = *t;
+  frame_.type_line = l.number;
+  frame_.type_column = l.tokens[1].column;
+}
+
+// RIGHT / LEFT: starts the block of that hand (two-handed gestures without SYMMETRY
+// mirror only; once per hand and frame).
+void Parser::handBlock(const Line& l) {
+  const Token& kw = l.tokens[0];
+  std::string_view k = kw.text;
+  if (!twoHandedBlocks()) {
+    std::string why = proto_.hands != Handedness::Both
+                          ? "in a one-handed gesture (HANDS " +
+                                std::string(nameOf(kHandedness, proto_.hands)) +
+                                ") the frame lines describe that hand"
+                          : "with SYMMETRY mirror a frame gives the right hand only and the "
+                            "left mirrors it";
+    fail(l, kw,
+         std::string(k) +
+             " is only allowed in a two-handed gesture (HANDS both without "
+             "SYMMETRY mirror); " +
+             why);
+  }
+  expectCount(l, 0, "no arguments");
+  int side = k == "RIGHT" ? 0 : 1;
+  Block& b = frame_.blocks[side];
+  if (b.present)
+    fail(l, kw,
+         "duplicate " + std::string(k) + " block in this frame (first at line " +
+             std::to_string(b.line) + ")");
+  b.present = true;
+  b.line = l.number;
+  b.column = kw.column;
+  frame_.current = side;
+}
+
+// ARM <X> <Y> <Z>: the wrist target as McNeill sectors, each optionally :fixed.
+void Parser::armSectors(const Line& l) {
+  const Token& kw = l.tokens[0];
+  Block& b = block(l);
+  if (b.arm_line)
+    fail(l, kw,
+         "duplicate ARM/POSITION for this hand in this frame (first at line " +
+             std::to_string(b.arm_line) + ")");
+  expectCount(l, 3, "3 sector tokens (ARM <X> <Y> <Z>)");
+  ArmSpec arm;
+  Suffixed x = suffixed(l, l.tokens[1]), y = suffixed(l, l.tokens[2]), z = suffixed(l, l.tokens[3]);
+  auto sx = lookup(kSectorX, x.base);
+  if (!sx)
+    fail(
+        l, l.tokens[1],
+        "unknown X sector '" + std::string(x.base) + "' (expected " + alternatives(kSectorX) + ")");
+  auto sy = lookup(kSectorY, y.base);
+  if (!sy)
+    fail(
+        l, l.tokens[2],
+        "unknown Y sector '" + std::string(y.base) + "' (expected " + alternatives(kSectorY) + ")");
+  auto sz = lookup(kSectorZ, z.base);
+  if (!sz)
+    fail(
+        l, l.tokens[3],
+        "unknown Z sector '" + std::string(z.base) + "' (expected " + alternatives(kSectorZ) + ")");
+  arm.x = *sx;
+  arm.y = *sy;
+  arm.z = *sz;
+  arm.x_fixed = x.fixed;
+  arm.y_fixed = y.fixed;
+  arm.z_fixed = z.fixed;
+  b.arm = arm;
+  b.arm_line = l.number;
+}
+
+// POSITION <dx> <dy> <dz>: the wrist target in metres from the solar plexus, each optionally
+// :fixed (one of ARM/POSITION per hand and frame).
+void Parser::armPosition(const Line& l) {
+  const Token& kw = l.tokens[0];
+  Block& b = block(l);
+  if (b.arm_line)
+    fail(l, kw,
+         "duplicate ARM/POSITION for this hand in this frame (first at line " +
+             std::to_string(b.arm_line) + ")");
+  expectCount(l, 3, "3 numbers (POSITION <dx> <dy> <dz>, metres from the solar plexus)");
+  ArmSpec arm;
+  glm::dvec3 p{0.0};
+  bool* fixed[3] = {&arm.x_fixed, &arm.y_fixed, &arm.z_fixed};
+  for (int i = 0; i < 3; ++i) {
+    const Token& t = l.tokens[static_cast<std::size_t>(i) + 1];
+    Suffixed s = suffixed(l, t);
+    Token base{s.base, t.column};
+    p[i] = number(l, base, "POSITION");
+    *fixed[i] = s.fixed;
+  }
+  arm.position = p;
+  b.arm = arm;
+  b.arm_line = l.number;
+}
+
+// HAND <form>[:fixed] [<thumb>]: the hand shape.
+void Parser::handShape(const Line& l) {
+  const Token& kw = l.tokens[0];
+  Block& b = block(l);
+  if (b.hand_line)
+    fail(l, kw,
+         "duplicate HAND for this hand in this frame (first at line " +
+             std::to_string(b.hand_line) + ")");
+  if (l.tokens.size() != 2 && l.tokens.size() != 3) {
+    std::ostringstream m;
+    m << "HAND expects a hand form and an optional thumb form (HAND <form>[:fixed] [<thumb>]), "
+         "got "
+      << (l.tokens.size() - 1) << (l.tokens.size() - 1 == 1 ? " token" : " tokens");
+    fail(l, kw, m.str());
+  }
+  HandSpec hand;
+  Suffixed f = suffixed(l, l.tokens[1]);
+  auto form = lookup(kHandForms, f.base);
+  if (!form)
+    fail(l, l.tokens[1],
+         "unknown hand form '" + std::string(f.base) + "' (expected " + alternatives(kHandForms) +
+             ")");
+  hand.form = *form;
+  hand.fixed = f.fixed;
+  if (l.tokens.size() == 3) {
+    const Token& t = l.tokens[2];
+    if (t.text.find(':') != std::string_view::npos) {
+      Suffixed s = suffixed(l, t);  // rejects anything but ':fixed'
+      fail(l, t,
+           "':fixed' on the thumb form '" + std::string(s.base) +
+               "' (expected it on the hand form, e.g. form_index:fixed)");
+    }
+    auto thumb = lookup(kThumbForms, t.text);
+    if (!thumb)
+      fail(l, t,
+           "unknown thumb form '" + std::string(t.text) + "' (expected " +
+               alternatives(kThumbForms) + ")");
+    hand.thumb = *thumb;
+  }
+  b.hand = hand;
+  b.hand_line = l.number;
+}
+
+// WRIST FB<dir> Palm<dir>: finger-base and palm directions, perpendicular to each other.
+void Parser::wristDirections(const Line& l) {
+  const Token& kw = l.tokens[0];
+  Block& b = block(l);
+  if (b.wrist_line)
+    fail(l, kw,
+         "duplicate WRIST for this hand in this frame (first at line " +
+             std::to_string(b.wrist_line) + ")");
+  expectCount(l, 2, "2 tokens (WRIST FB<dir> Palm<dir>)");
+  WristSpec w;
+  Suffixed fb = suffixed(l, l.tokens[1]), palm = suffixed(l, l.tokens[2]);
+  std::optional<Direction> d;
+  if (fb.base == "FBIInwards") {
+    d = Direction::Inwards;  // the spelling of the paper's Fig. 3
+  } else if (fb.base.substr(0, 2) == "FB") {
+    d = lookup(kDirections, fb.base.substr(2));
+  }
+  if (!d)
+    fail(l, l.tokens[1],
+         "unknown finger-base direction '" + std::string(fb.base) + "' (expected " +
+             alternatives(kDirections, "FB") + ")");
+  w.finger_base = *d;
+  d.reset();
+  if (palm.base.substr(0, 4) == "Palm") d = lookup(kDirections, palm.base.substr(4));
+  if (!d)
+    fail(l, l.tokens[2],
+         "unknown palm direction '" + std::string(palm.base) + "' (expected " +
+             alternatives(kDirections, "Palm") + ")");
+  w.palm = *d;
+  if (axisOf(w.palm) == axisOf(w.finger_base))
+    fail(l, l.tokens[2],
+         "palm direction '" + std::string(palm.base) +
+             "' is parallel to the finger-base direction '" + std::string(fb.base) +
+             "' (expected a palm direction perpendicular to the fingers)");
+  w.fixed = fb.fixed || palm.fixed;
+  b.wrist = w;
+  b.wrist_line = l.number;
+}
+
+// SWIVEL <radians>: the elbow swivel, in [0, pi/2] (0 = elbow hanging straight down).
+void Parser::swivelAngle(const Line& l) {
+  const Token& kw = l.tokens[0];
+  Block& b = block(l);
+  if (b.swivel_line)
+    fail(l, kw,
+         "duplicate SWIVEL for this hand in this frame (first at line " +
+             std::to_string(b.swivel_line) + ")");
+  expectCount(l, 1, "one angle in radians (SWIVEL <radians>)");
+  double v = number(l, l.tokens[1], "SWIVEL");
+  // §5.3: θ is measured from the elbow hanging straight down and the spc formula clamps it to
+  // [0, π/2]; a prototype outside that range could not be expanded meaningfully.
+  if (v < 0.0 || v > std::numbers::pi / 2 + 1e-12)
+    fail(l, l.tokens[1],
+         "SWIVEL " + std::string(l.tokens[1].text) +
+             " out of range (expected radians in [0, 1.5708], 0 = elbow hanging straight down)");
+  b.swivel = v;
+  b.swivel_line = l.number;
+}
+
+// ADDNOISE: noise on the segment from this key to the next.
+void Parser::addNoise(const Line& l) {
+  const Token& kw = l.tokens[0];
+  Block& b = block(l);
+  if (b.noise_line)
+    fail(l, kw,
+         "duplicate ADDNOISE for this hand in this frame (first at line " +
+             std::to_string(b.noise_line) + ")");
+  expectCount(l, 0, "no arguments");
+  b.noise = true;
+  b.noise_line = l.number;
+}
+
+// One line inside STARTFRAME .. ENDFRAME: dispatches on the keyword group.
 void Parser::frameLine(const Line& l) {
   const Token& kw = l.tokens[0];
   std::string_view k = kw.text;
   if (k == "FRAMETYPE") {
-    if (frame_.type)
-      fail(l, kw,
-           "duplicate FRAMETYPE in this frame (first at line " + std::to_string(frame_.type_line) +
-               ")");
-    expectCount(l, 1, "one frame type");
-    auto t = lookup(kFrameTypes, l.tokens[1].text);
-    if (!t)
-      fail(l, l.tokens[1],
-           "unknown frame type '" + std::string(l.tokens[1].text) + "' (expected " +
-               alternatives(kFrameTypes) + ")");
-    frame_.type = *t;
-    frame_.type_line = l.number;
-    frame_.type_column = l.tokens[1].column;
+    frameType(l);
   } else if (k == "RIGHT" || k == "LEFT") {
-    if (!twoHandedBlocks()) {
-      std::string why = proto_.hands != Handedness::Both
-                            ? "in a one-handed gesture (HANDS " +
-                                  std::string(nameOf(kHandedness, proto_.hands)) +
-                                  ") the frame lines describe that hand"
-                            : "with SYMMETRY mirror a frame gives the right hand only and the "
-                              "left mirrors it";
-      fail(l, kw,
-           std::string(k) +
-               " is only allowed in a two-handed gesture (HANDS both without "
-               "SYMMETRY mirror); " +
-               why);
-    }
-    expectCount(l, 0, "no arguments");
-    int side = k == "RIGHT" ? 0 : 1;
-    Block& b = frame_.blocks[side];
-    if (b.present)
-      fail(l, kw,
-           "duplicate " + std::string(k) + " block in this frame (first at line " +
-               std::to_string(b.line) + ")");
-    b.present = true;
-    b.line = l.number;
-    b.column = kw.column;
-    frame_.current = side;
+    handBlock(l);
   } else if (k == "ARM") {
-    Block& b = block(l);
-    if (b.arm_line)
-      fail(l, kw,
-           "duplicate ARM/POSITION for this hand in this frame (first at line " +
-               std::to_string(b.arm_line) + ")");
-    expectCount(l, 3, "3 sector tokens (ARM <X> <Y> <Z>)");
-    ArmSpec arm;
-    Suffixed x = suffixed(l, l.tokens[1]), y = suffixed(l, l.tokens[2]),
-             z = suffixed(l, l.tokens[3]);
-    auto sx = lookup(kSectorX, x.base);
-    if (!sx)
-      fail(l, l.tokens[1],
-           "unknown X sector '" + std::string(x.base) + "' (expected " + alternatives(kSectorX) +
-               ")");
-    auto sy = lookup(kSectorY, y.base);
-    if (!sy)
-      fail(l, l.tokens[2],
-           "unknown Y sector '" + std::string(y.base) + "' (expected " + alternatives(kSectorY) +
-               ")");
-    auto sz = lookup(kSectorZ, z.base);
-    if (!sz)
-      fail(l, l.tokens[3],
-           "unknown Z sector '" + std::string(z.base) + "' (expected " + alternatives(kSectorZ) +
-               ")");
-    arm.x = *sx;
-    arm.y = *sy;
-    arm.z = *sz;
-    arm.x_fixed = x.fixed;
-    arm.y_fixed = y.fixed;
-    arm.z_fixed = z.fixed;
-    b.arm = arm;
-    b.arm_line = l.number;
+    armSectors(l);
   } else if (k == "POSITION") {
-    Block& b = block(l);
-    if (b.arm_line)
-      fail(l, kw,
-           "duplicate ARM/POSITION for this hand in this frame (first at line " +
-               std::to_string(b.arm_line) + ")");
-    expectCount(l, 3, "3 numbers (POSITION <dx> <dy> <dz>, metres from the solar plexus)");
-    ArmSpec arm;
-    glm::dvec3 p{0.0};
-    bool* fixed[3] = {&arm.x_fixed, &arm.y_fixed, &arm.z_fixed};
-    for (int i = 0; i < 3; ++i) {
-      const Token& t = l.tokens[static_cast<std::size_t>(i) + 1];
-      Suffixed s = suffixed(l, t);
-      Token base{s.base, t.column};
-      p[i] = number(l, base, "POSITION");
-      *fixed[i] = s.fixed;
-    }
-    arm.position = p;
-    b.arm = arm;
-    b.arm_line = l.number;
+    armPosition(l);
   } else if (k == "HAND") {
-    Block& b = block(l);
-    if (b.hand_line)
-      fail(l, kw,
-           "duplicate HAND for this hand in this frame (first at line " +
-               std::to_string(b.hand_line) + ")");
-    if (l.tokens.size() != 2 && l.tokens.size() != 3) {
-      std::ostringstream m;
-      m << "HAND expects a hand form and an optional thumb form (HAND <form>[:fixed] [<thumb>]), "
-           "got "
-        << (l.tokens.size() - 1) << (l.tokens.size() - 1 == 1 ? " token" : " tokens");
-      fail(l, kw, m.str());
-    }
-    HandSpec hand;
-    Suffixed f = suffixed(l, l.tokens[1]);
-    auto form = lookup(kHandForms, f.base);
-    if (!form)
-      fail(l, l.tokens[1],
-           "unknown hand form '" + std::string(f.base) + "' (expected " + alternatives(kHandForms) +
-               ")");
-    hand.form = *form;
-    hand.fixed = f.fixed;
-    if (l.tokens.size() == 3) {
-      const Token& t = l.tokens[2];
-      if (t.text.find(':') != std::string_view::npos) {
-        Suffixed s = suffixed(l, t);  // rejects anything but ':fixed'
-        fail(l, t,
-             "':fixed' on the thumb form '" + std::string(s.base) +
-                 "' (expected it on the hand form, e.g. form_index:fixed)");
-      }
-      auto thumb = lookup(kThumbForms, t.text);
-      if (!thumb)
-        fail(l, t,
-             "unknown thumb form '" + std::string(t.text) + "' (expected " +
-                 alternatives(kThumbForms) + ")");
-      hand.thumb = *thumb;
-    }
-    b.hand = hand;
-    b.hand_line = l.number;
+    handShape(l);
   } else if (k == "WRIST") {
-    Block& b = block(l);
-    if (b.wrist_line)
-      fail(l, kw,
-           "duplicate WRIST for this hand in this frame (first at line " +
-               std::to_string(b.wrist_line) + ")");
-    expectCount(l, 2, "2 tokens (WRIST FB<dir> Palm<dir>)");
-    WristSpec w;
-    Suffixed fb = suffixed(l, l.tokens[1]), palm = suffixed(l, l.tokens[2]);
-    std::optional<Direction> d;
-    if (fb.base == "FBIInwards") {
-      d = Direction::Inwards;  // the spelling of the paper's Fig. 3
-    } else if (fb.base.substr(0, 2) == "FB") {
-      d = lookup(kDirections, fb.base.substr(2));
-    }
-    if (!d)
-      fail(l, l.tokens[1],
-           "unknown finger-base direction '" + std::string(fb.base) + "' (expected " +
-               alternatives(kDirections, "FB") + ")");
-    w.finger_base = *d;
-    d.reset();
-    if (palm.base.substr(0, 4) == "Palm") d = lookup(kDirections, palm.base.substr(4));
-    if (!d)
-      fail(l, l.tokens[2],
-           "unknown palm direction '" + std::string(palm.base) + "' (expected " +
-               alternatives(kDirections, "Palm") + ")");
-    w.palm = *d;
-    if (axisOf(w.palm) == axisOf(w.finger_base))
-      fail(l, l.tokens[2],
-           "palm direction '" + std::string(palm.base) +
-               "' is parallel to the finger-base direction '" + std::string(fb.base) +
-               "' (expected a palm direction perpendicular to the fingers)");
-    w.fixed = fb.fixed || palm.fixed;
-    b.wrist = w;
-    b.wrist_line = l.number;
+    wristDirections(l);
   } else if (k == "SWIVEL") {
-    Block& b = block(l);
-    if (b.swivel_line)
-      fail(l, kw,
-           "duplicate SWIVEL for this hand in this frame (first at line " +
-               std::to_string(b.swivel_line) + ")");
-    expectCount(l, 1, "one angle in radians (SWIVEL <radians>)");
-    double v = number(l, l.tokens[1], "SWIVEL");
-    // §5.3: θ is measured from the elbow hanging straight down and the spc formula clamps it to
-    // [0, π/2]; a prototype outside that range could not be expanded meaningfully.
-    if (v < 0.0 || v > std::numbers::pi / 2 + 1e-12)
-      fail(l, l.tokens[1],
-           "SWIVEL " + std::string(l.tokens[1].text) +
-               " out of range (expected radians in [0, 1.5708], 0 = elbow hanging straight down)");
-    b.swivel = v;
-    b.swivel_line = l.number;
+    swivelAngle(l);
   } else if (k == "ADDNOISE") {
-    Block& b = block(l);
-    if (b.noise_line)
-      fail(l, kw,
-           "duplicate ADDNOISE for this hand in this frame (first at line " +
-               std::to_string(b.noise_line) + ")");
-    expectCount(l, 0, "no arguments");
-    b.noise = true;
-    b.noise_line = l.number;
+    addNoise(l);
   } else if (k == "GESTURE" || k == "HANDS" || k == "SYMMETRY") {
     fail(l, kw,
          std::string(k) + " inside a frame (expected header lines before the first STARTFRAME)");
