@@ -5,12 +5,13 @@
 namespace gesturelab::cli {
 
 void ExpressivityOptions::add(CLI::App& app) {
-  static const char* help[6] = {"Overall Activation in [0,1] (0: no gestures at all)",
-                                "Spatial Extent in [-1,1]",
-                                "Temporal Extent in [-1,1] (+1: faster strokes)",
-                                "Fluidity in [-1,1]",
-                                "Power in [-1,1]",
-                                "Repetition in [-1,1]"};
+  static const char* help[synth::kDimensionCount] = {
+      "Overall Activation in [0,1] (0: no gestures at all)",
+      "Spatial Extent in [-1,1]",
+      "Temporal Extent in [-1,1] (+1: faster strokes)",
+      "Fluidity in [-1,1]",
+      "Power in [-1,1]",
+      "Repetition in [-1,1]"};
   for (size_t i = 0; i < values.size(); ++i) {
     const std::string name(synth::Expressivity::kNames[i]);
     app.add_option("--" + name, values[i], help[i])->group("Expressivity");

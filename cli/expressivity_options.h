@@ -14,7 +14,8 @@
 namespace gesturelab::cli {
 
 struct ExpressivityOptions {
-  std::array<std::optional<double>, 6> values;  // indexed like Expressivity::kNames
+  std::array<std::optional<double>, synth::kDimensionCount>
+      values;  // indexed like Expressivity::kNames
   std::string preset;
   std::string agent_file;
 

@@ -21,8 +21,9 @@ struct Expressivity {
   double pwr = 0.0;  // Power
   double rep = 0.0;  // Repetition
 
-  static constexpr std::array<std::string_view, 6> kNames = {"oac", "spc", "tmp",
-                                                             "flt", "pwr", "rep"};
+  // The dimensions' names, in the order every per-dimension array uses.
+  static constexpr auto kNames =
+      std::to_array<std::string_view>({"oac", "spc", "tmp", "flt", "pwr", "rep"});
   double& operator[](std::string_view name);  // throws SynthError for an unknown name
   double operator[](std::string_view name) const;
   // Throws SynthError naming the field and its range when a value is outside it.
@@ -32,11 +33,14 @@ struct Expressivity {
   static std::pair<double, double> range(std::string_view name);
 };
 
+// The number of expressivity dimensions (§3: oac, spc, tmp, flt, pwr, rep).
+inline constexpr std::size_t kDimensionCount = Expressivity::kNames.size();
+
 // A named combination (§5.4): the values it sets; unset dimensions keep the base value.
 struct Preset {
   std::string name;
   std::string description;
-  std::array<std::optional<double>, 6> values;  // indexed like Expressivity::kNames
+  std::array<std::optional<double>, kDimensionCount> values;  // indexed like Expressivity::kNames
 };
 
 // Loads the preset file (synth/data/presets.xml).

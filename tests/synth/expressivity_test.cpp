@@ -132,7 +132,7 @@ TEST(Presets, ShippedFileHasTheThreeIntents) {
   // vigorous and sluggish set all six and oppose each other on quantity, extent, speed, power.
   const Preset& vigorous = presets[1];
   const Preset& sluggish = presets[2];
-  for (std::size_t i = 0; i < 6; ++i) {
+  for (std::size_t i = 0; i < kDimensionCount; ++i) {
     ASSERT_TRUE(vigorous.values[i].has_value());
     ASSERT_TRUE(sluggish.values[i].has_value());
   }
