@@ -11,8 +11,10 @@ Animation synthesize(const Apml& apml, const SpeechTiming& speech, const Lexicon
                      const AgentProfile& agent, const Expressivity& expr,
                      const SynthesisOptions& options) {
   expr.validate();
-  if (options.fps <= 0 || options.fps > 240)
-    throw SynthError("fps = " + std::to_string(options.fps) + " is out of range [1, 240]");
+  if (options.fps < kMinSynthesisFps || options.fps > kMaxSynthesisFps)
+    throw SynthError("fps = " + std::to_string(options.fps) + " is out of range [" +
+                     std::to_string(kMinSynthesisFps) + ", " + std::to_string(kMaxSynthesisFps) +
+                     "]");
   if (speech.words.size() != apml.words.size())
     throw SynthError(SourceLocation{apml.file, 0, 0},
                      "speech timing has " + std::to_string(speech.words.size()) +

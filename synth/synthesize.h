@@ -14,12 +14,17 @@
 
 namespace gesturelab::synth {
 
+// The frame rates synthesis accepts, frames per second (closed range).
+inline constexpr int kMinSynthesisFps = 1;
+inline constexpr int kMaxSynthesisFps = 240;
+
 struct SynthesisOptions {
-  int fps = 25;
+  int fps = 25;            // kMinSynthesisFps .. kMaxSynthesisFps
   std::uint64_t seed = 1;  // ADDNOISE
 };
 
-// Pure: from values to a value. Validates `expr` (SynthError naming the out-of-range field).
+// Pure: from values to a value. Validates `expr` (SynthError naming the out-of-range field) and
+// options.fps.
 Animation synthesize(const Apml& apml, const SpeechTiming& speech, const Lexicon& lexicon,
                      const AgentProfile& agent, const Expressivity& expr,
                      const SynthesisOptions& options = {});
