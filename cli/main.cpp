@@ -13,6 +13,7 @@
 #include "render/composite.h"
 #include "render/encoder.h"
 #include "render/error.h"
+#include "render/limits.h"
 #include "render/stills.h"
 #include "synth/data_paths.h"
 #include "synth/error.h"
@@ -229,7 +230,8 @@ int main(int argc, char** argv) {
       ->required();
   synth_cmd->add_option("--wav", sc.wav, "also write the speech audio (16 kHz WAV)");
   synth_cmd->add_option("--lexicon", sc.lexicon, "gesture lexicon directory (default: built-in)");
-  synth_cmd->add_option("--fps", sc.fps, "frames per second")->check(CLI::Range(1, 240));
+  synth_cmd->add_option("--fps", sc.fps, "frames per second")
+      ->check(CLI::Range(synth::kMinSynthesisFps, synth::kMaxSynthesisFps));
   synth_cmd->add_option("--seed", sc.seed, "seed of the ADDNOISE hold noise");
   sc.expr.add(*synth_cmd);
 
@@ -247,10 +249,19 @@ int main(int argc, char** argv) {
       "render", "synthesize an utterance and render it to an MP4 clip with its speech");
   render_cmd->add_option("utterance", rc.utterance, "UTTERANCE.apml")->required();
   render_cmd->add_option("--out,-o", rc.out, "output FILE.mp4 (H.264 + AAC, faststart)");
-  render_cmd->add_option("--size", rc.size, "frame size WxH (even, 16..8192)")
+  const auto range = [](int lo, int hi) { return std::to_string(lo) + ".." + std::to_string(hi); };
+  render_cmd
+      ->add_option(
+          "--size", rc.size,
+          "frame size WxH (even, " + range(render::kMinVideoSize, render::kMaxImageSize) + ")")
       ->capture_default_str();
-  render_cmd->add_option("--fps", rc.fps, "frames per second (1..120)")->capture_default_str();
-  render_cmd->add_option("--crf", rc.crf, "x264 constant rate factor (0..51)")
+  render_cmd
+      ->add_option("--fps", rc.fps,
+                   "frames per second (" + range(render::kMinVideoFps, render::kMaxVideoFps) + ")")
+      ->capture_default_str();
+  render_cmd
+      ->add_option("--crf", rc.crf,
+                   "x264 constant rate factor (" + range(render::kMinCrf, render::kMaxCrf) + ")")
       ->capture_default_str();
   render_cmd->add_option("--x264-preset", rc.x264_preset, "x264 preset (ultrafast .. placebo)")
       ->capture_default_str();

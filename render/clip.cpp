@@ -23,6 +23,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Frames in flight between the render thread and the encoder (frameQueueCapacity): about
+// kFrameQueueBytes of them, at least kMinFrameQueue and at most kMaxFrameQueue frames.
+constexpr double kFrameQueueBytes = 32.0 * 1024 * 1024;
+constexpr double kMinFrameQueue = 8, kMaxFrameQueue = 24;
+
+// Full scale of a 16-bit PCM sample: samples / kInt16FullScale lie in [-1, 1).
+constexpr double kInt16FullScale = 32768.0;
+
 // A bounded queue of frames between one producer (the render thread) and one consumer (the
 // encoder). At most `capacity` Image buffers ever exist; the consumer gives each back after use
 // and the producer refills it.
@@ -115,8 +123,8 @@ void checkParentDirectory(const std::string& path, const std::string& what) {
   const fs::path parent = fs::path(path).parent_path();
   std::error_code ec;
   if (!parent.empty() && !fs::is_directory(parent, ec)) {
-    throw RenderError(what + " '" + path + "': the folder '" + parent.string() +
-                      "' does not exist");
+    throw RenderError(path,
+                      "the folder '" + parent.string() + "' for the " + what + " does not exist");
   }
 }
 
@@ -183,32 +191,33 @@ MouthEnvelope::MouthEnvelope(const synth::SpeechTiming& speech) : speech_(&speec
   if (speech.samples.empty() || speech.sample_rate <= 0) return;
   const double rate = speech.sample_rate;
   const auto n = speech.samples.size();
-  // Prefix sums of squares: each 40 ms window's RMS in O(1).
+  // Prefix sums of squares (samples scaled to [-1, 1)): each window's RMS in O(1).
   std::vector<double> sq(n + 1, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
-    const double s = speech.samples[i] / 32768.0;
+    const double s = speech.samples[i] / kInt16FullScale;
     sq[i + 1] = sq[i] + s * s;
   }
-  const auto half = static_cast<std::ptrdiff_t>(std::lround(0.020 * rate));
-  const auto hops = static_cast<std::size_t>(std::floor((n / rate) / hop_)) + 1;
+  const auto half = static_cast<std::ptrdiff_t>(std::lround(kMouthWindow / 2 * rate));
+  const auto hops = static_cast<std::size_t>(std::floor((n / rate) / kMouthHop)) + 1;
   env_.resize(hops);
   for (std::size_t h = 0; h < hops; ++h) {
-    const auto c = static_cast<std::ptrdiff_t>(std::lround(h * hop_ * rate));
+    const auto c = static_cast<std::ptrdiff_t>(std::lround(h * kMouthHop * rate));
     const auto lo = static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(c - half, 0, n));
     const auto hi = static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(c + half, 0, n));
     env_[h] = hi > lo ? std::sqrt((sq[hi] - sq[lo]) / static_cast<double>(hi - lo)) : 0.0;
   }
   std::vector<double> sorted = env_;
-  const auto p95_index = static_cast<std::size_t>(std::floor(0.95 * (sorted.size() - 1)));
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(p95_index),
+  const auto full_index =
+      static_cast<std::size_t>(std::floor(kMouthPercentile * (sorted.size() - 1)));
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(full_index),
                    sorted.end());
-  const double p95 = sorted[p95_index];
-  for (double& e : env_) e = p95 > 0 ? std::min(1.0, e / p95) : 0.0;
+  const double full = sorted[full_index];
+  for (double& e : env_) e = full > 0 ? std::min(1.0, e / full) : 0.0;
 }
 
 double MouthEnvelope::at(double t) const {
   if (!env_.empty()) {
-    const double x = t / hop_;
+    const double x = t / kMouthHop;
     if (!(x >= 0) || x > static_cast<double>(env_.size() - 1)) return 0.0;
     const auto i = static_cast<std::size_t>(x);
     if (i + 1 >= env_.size()) return env_.back();
@@ -219,9 +228,9 @@ double MouthEnvelope::at(double t) const {
   for (const synth::Phone& p : speech_->phones) {
     if (t < p.start || t >= p.end) continue;
     if (p.name == "pau" || p.word < 0) return 0.0;
-    if (!isVowelPhone(p.name)) return 0.3;
+    if (!isVowelPhone(p.name)) return kMouthPhoneBase;
     const double u = (t - p.start) / std::max(1e-6, p.end - p.start);
-    return 0.3 + 0.7 * std::sin(std::numbers::pi * u);
+    return kMouthPhoneBase + kMouthVowelSwing * std::sin(std::numbers::pi * u);
   }
   return 0.0;
 }
@@ -234,20 +243,22 @@ double mouthOpenAt(const synth::SpeechTiming& speech, double t) {
 
 void validateAnimation(const synth::Animation& anim, int fps, const std::string& what) {
   const std::string source = anim.utterance.empty() ? "" : " (" + anim.utterance + ")";
-  if (anim.speech.words.empty()) throw RenderError(what + source + ": the utterance has no words");
-  if (anim.frames.empty()) throw RenderError(what + source + ": the animation has no frames");
+  const std::string subject = what + source;
+  if (anim.speech.words.empty()) throw RenderError(subject, "the utterance has no words");
+  if (anim.frames.empty()) throw RenderError(subject, "the animation has no frames");
   if (anim.fps != fps) {
-    throw RenderError(what + source + ": the animation is at " + std::to_string(anim.fps) +
-                      " fps but the video is at " + std::to_string(fps) + " fps");
+    throw RenderError(subject, "the animation is at " + std::to_string(anim.fps) +
+                                   " fps but the video is at " + std::to_string(fps) + " fps");
   }
   const auto expected = static_cast<std::size_t>(std::ceil(anim.duration * fps - 1e-9));
   if (anim.frames.size() != expected) {
-    throw RenderError(what + source + ": " + std::to_string(anim.frames.size()) +
-                      " frames, expected ceil(duration x fps) = " + std::to_string(expected));
+    throw RenderError(subject,
+                      std::to_string(anim.frames.size()) +
+                          " frames, expected ceil(duration x fps) = " + std::to_string(expected));
   }
   if (!anim.speech.samples.empty() && anim.speech.sample_rate <= 0) {
-    throw RenderError(what + source + ": invalid speech sample rate " +
-                      std::to_string(anim.speech.sample_rate));
+    throw RenderError(subject,
+                      "invalid speech sample rate " + std::to_string(anim.speech.sample_rate));
   }
 }
 
@@ -279,7 +290,8 @@ std::unique_ptr<FrameRenderer> makeBodyFrameRenderer(const synth::Animation& ani
 
 std::size_t frameQueueCapacity(int width, int height) {
   const double frame_bytes = 4.0 * std::max(width, 1) * std::max(height, 1);
-  return static_cast<std::size_t>(std::clamp(32.0 * 1024 * 1024 / frame_bytes, 8.0, 24.0));
+  return static_cast<std::size_t>(
+      std::clamp(kFrameQueueBytes / frame_bytes, kMinFrameQueue, kMaxFrameQueue));
 }
 
 void streamFrames(const StreamSpec& spec, const ClipOptions& options,
@@ -289,13 +301,16 @@ void streamFrames(const StreamSpec& spec, const ClipOptions& options,
   encode.width = spec.width;
   encode.height = spec.height;
   validate(encode);
-  if (spec.frame_count == 0) throw RenderError("nothing to render: no frames");
+  const std::string& output = options.raw_path.empty() ? out_path : options.raw_path;
+  if (spec.frame_count == 0) throw RenderError(output, "nothing to render: no frames");
   if (!options.still_path.empty()) checkParentDirectory(options.still_path, "still");
 
   // The audio track covers at most the video: ceil(frames / fps x rate) samples.
   std::vector<std::int16_t> audio = spec.audio;
   if (!audio.empty()) {
-    if (spec.audio_rate <= 0) throw RenderError("invalid speech sample rate");
+    if (spec.audio_rate <= 0) {
+      throw RenderError("speech", "invalid sample rate " + std::to_string(spec.audio_rate));
+    }
     const auto max_samples = static_cast<std::size_t>(
         (static_cast<std::int64_t>(spec.frame_count) * spec.audio_rate + encode.fps - 1) /
         encode.fps);
@@ -315,10 +330,11 @@ void streamFrames(const StreamSpec& spec, const ClipOptions& options,
         producer->produce(k, *img);
         if (img->width != spec.width || img->height != spec.height ||
             img->rgba.size() != static_cast<std::size_t>(spec.width) * spec.height * 4) {
-          throw RenderError("frame " + std::to_string(k) + " was rendered at " +
-                            std::to_string(img->width) + "x" + std::to_string(img->height) +
-                            ", expected " + std::to_string(spec.width) + "x" +
-                            std::to_string(spec.height));
+          throw RenderError("frame renderer", "frame " + std::to_string(k) + " was rendered at " +
+                                                  std::to_string(img->width) + "x" +
+                                                  std::to_string(img->height) + ", expected " +
+                                                  std::to_string(spec.width) + "x" +
+                                                  std::to_string(spec.height));
         }
         if (want_still && k == spec.still_frame) still = *img;
         if (!queue.push(std::move(*img))) return;
@@ -355,10 +371,12 @@ void streamFrames(const StreamSpec& spec, const ClipOptions& options,
   joiner.join();
   if (render_error) std::rethrow_exception(render_error);
   if (written != spec.frame_count) {
-    throw RenderError("rendered " + std::to_string(written) + " of " +
-                      std::to_string(spec.frame_count) + " frames");
+    throw RenderError(output, "rendered " + std::to_string(written) + " of " +
+                                  std::to_string(spec.frame_count) + " frames");
   }
-  if (want_still && still.rgba.empty()) throw RenderError("the still frame was not rendered");
+  if (want_still && still.rgba.empty()) {
+    throw RenderError(options.still_path, "the still frame was not rendered");
+  }
 
   const std::string committed = mp4 ? out_path : options.raw_path;
   if (mp4) {

@@ -47,11 +47,19 @@ struct ClipOptions {
   FrameRendererFactory frame_renderer;  // empty: makeBodyFrameRenderer (tests inject others)
 };
 
+// The mouth envelope's constants (see mouthOpenAt).
+inline constexpr double kMouthWindow = 0.040;     // s, the RMS window, centred on t
+inline constexpr double kMouthHop = 0.010;        // s between envelope samples
+inline constexpr double kMouthPercentile = 0.95;  // the RMS that opens the mouth fully
+inline constexpr double kMouthPhoneBase = 0.3;    // phone-based opening over speech phones
+inline constexpr double kMouthVowelSwing = 0.7;   // added over a vowel, as sin(pi u)
+
 // The mouth opening, 0 (closed) .. 1, at time t (seconds) of the speech: the RMS of the
-// waveform over a 40 ms window centred on t, normalised by the 95th percentile of that RMS
-// over the utterance (sampled every 10 ms) and clamped to [0, 1]. Without samples (speech
-// synthesized with audio off) a phone-based substitute: 0.3 + 0.7 sin(pi u) over a vowel
-// (u = 0..1 across the phone), 0.3 over other speech phones, 0 in pauses.
+// waveform over a kMouthWindow (40 ms) window centred on t, normalised by the kMouthPercentile
+// (95th) percentile of that RMS over the utterance (sampled every kMouthHop, 10 ms) and clamped
+// to [0, 1]. Without samples (speech synthesized with audio off) a phone-based substitute:
+// kMouthPhoneBase + kMouthVowelSwing sin(pi u) (0.3 + 0.7 sin(pi u)) over a vowel (u = 0..1
+// across the phone), kMouthPhoneBase over other speech phones, 0 in pauses.
 double mouthOpenAt(const synth::SpeechTiming& speech, double t);
 
 // mouthOpenAt() with the envelope computed once (use this per frame).
@@ -62,8 +70,7 @@ class MouthEnvelope {
 
  private:
   const synth::SpeechTiming* speech_;
-  double hop_ = 0.01;        // seconds between envelope samples
-  std::vector<double> env_;  // normalised RMS per hop; empty: phone-based
+  std::vector<double> env_;  // normalised RMS per kMouthHop; empty: phone-based
 };
 
 // Writes the clip of `anim` to out_path (MP4: H.264 + AAC of anim.speech.samples when those are

@@ -11,6 +11,8 @@
 #include <vector>
 #include FT_FREETYPE_H
 
+#include "render/limits.h"
+
 #ifndef GESTURELAB_FONT_FILE
 #define GESTURELAB_FONT_FILE "/usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf"
 #endif
@@ -76,9 +78,9 @@ void fill(Image& img, int width, int height, const std::array<std::uint8_t, 3>& 
 void blit(const Image& cell, int w, int h, Image& out, int x0, int y0, const std::string& what) {
   if (cell.width != w || cell.height != h ||
       cell.rgba.size() != static_cast<std::size_t>(w) * h * 4) {
-    throw RenderError(what + " was rendered at " + std::to_string(cell.width) + "x" +
-                      std::to_string(cell.height) + ", expected the cell size " +
-                      std::to_string(w) + "x" + std::to_string(h));
+    throw RenderError(what, "was rendered at " + std::to_string(cell.width) + "x" +
+                                std::to_string(cell.height) + ", expected the cell size " +
+                                std::to_string(w) + "x" + std::to_string(h));
   }
   const std::size_t row = static_cast<std::size_t>(w) * 4;
   for (int y = 0; y < h; ++y) {
@@ -170,9 +172,10 @@ class SequenceProducer : public FrameProducer {
       renderer_->render(k - starts_[i], out);
       if (out.width != w_ || out.height != h_ ||
           out.rgba.size() != static_cast<std::size_t>(w_) * h_ * 4) {
-        throw RenderError("member " + members_[i].label + " was rendered at " +
-                          std::to_string(out.width) + "x" + std::to_string(out.height) +
-                          ", expected " + std::to_string(w_) + "x" + std::to_string(h_));
+        throw RenderError("member " + members_[i].label,
+                          "was rendered at " + std::to_string(out.width) + "x" +
+                              std::to_string(out.height) + ", expected " + std::to_string(w_) +
+                              "x" + std::to_string(h_));
       }
       painter_.draw(out, members_[i].label, placement_.x, placement_.y);
       return;
@@ -207,11 +210,13 @@ void renderTiled(const std::vector<Member>& members, int cols, const ClipOptions
   StreamSpec spec;
   spec.width = cols * options.encode.width;
   spec.height = rows * options.encode.height;
-  if (spec.width > 8192 || spec.height > 8192) {
-    throw RenderError("composite of " + std::to_string(cols) + "x" + std::to_string(rows) +
-                      " cells of " + std::to_string(options.encode.width) + "x" +
-                      std::to_string(options.encode.height) + " is " + std::to_string(spec.width) +
-                      "x" + std::to_string(spec.height) + ", above the 8192 limit");
+  if (spec.width > kMaxImageSize || spec.height > kMaxImageSize) {
+    throw RenderError("composite", std::to_string(cols) + "x" + std::to_string(rows) +
+                                       " cells of " + std::to_string(options.encode.width) + "x" +
+                                       std::to_string(options.encode.height) + " make " +
+                                       std::to_string(spec.width) + "x" +
+                                       std::to_string(spec.height) + ", above the " +
+                                       std::to_string(kMaxImageSize) + " limit");
   }
   for (const Member& m : members)
     spec.frame_count = std::max(spec.frame_count, m.anim->frames.size());
@@ -250,9 +255,9 @@ void renderSequence(const std::vector<Member>& members, const ClipOptions& optio
   for (const Member& m : members) {
     if (m.anim->speech.samples.empty()) continue;
     if (rate && *rate != m.anim->speech.sample_rate) {
-      throw RenderError("member " + m.label + ": speech at " +
-                        std::to_string(m.anim->speech.sample_rate) + " Hz, the others at " +
-                        std::to_string(*rate) + " Hz");
+      throw RenderError("member " + m.label,
+                        "speech at " + std::to_string(m.anim->speech.sample_rate) +
+                            " Hz, the others at " + std::to_string(*rate) + " Hz");
     }
     rate = m.anim->speech.sample_rate;
   }
@@ -305,25 +310,26 @@ struct LabelPainter::Impl {
 
 LabelPainter::LabelPainter(int pixel_height) : impl_(std::make_unique<Impl>()) {
   if (pixel_height < 4 || pixel_height > 1024) {
-    throw RenderError("label pixel height " + std::to_string(pixel_height) +
-                      " is out of range (4..1024)");
+    throw RenderError("label pixel height",
+                      std::to_string(pixel_height) + " is out of range (4..1024)");
   }
   impl_->pixel_height = pixel_height;
   FT_Library lib = nullptr;
   if (const FT_Error e = FT_Init_FreeType(&lib)) {
-    throw RenderError("FreeType initialisation failed (error " + std::to_string(e) + ")");
+    throw RenderError("FreeType", "initialisation failed (error " + std::to_string(e) + ")");
   }
   impl_->library.reset(lib);
   FT_Face face = nullptr;
   if (const FT_Error e = FT_New_Face(lib, GESTURELAB_FONT_FILE, 0, &face)) {
-    throw RenderError(std::string("cannot load the label font '") + GESTURELAB_FONT_FILE +
-                      "' (FreeType error " + std::to_string(e) +
-                      "; Debian package fonts-dejavu-core)");
+    throw RenderError(GESTURELAB_FONT_FILE, "cannot load the label font (FreeType error " +
+                                                std::to_string(e) +
+                                                "; Debian package fonts-dejavu-core)");
   }
   impl_->face.reset(face);
   if (const FT_Error e = FT_Set_Pixel_Sizes(face, 0, static_cast<FT_UInt>(pixel_height))) {
-    throw RenderError("cannot set the label font size to " + std::to_string(pixel_height) +
-                      " px (FreeType error " + std::to_string(e) + ")");
+    throw RenderError("FreeType", "cannot set the label font size to " +
+                                      std::to_string(pixel_height) + " px (error " +
+                                      std::to_string(e) + ")");
   }
 }
 
@@ -331,7 +337,7 @@ LabelPainter::~LabelPainter() = default;
 
 const LabelPainter::Impl::Mask& LabelPainter::Impl::mask(const std::string& text) {
   if (auto it = cache.find(text); it != cache.end()) return it->second;
-  if (text.empty()) throw RenderError("empty label");
+  if (text.empty()) throw RenderError("label", "the text is empty");
   struct Placed {
     int x = 0, y = 0, width = 0, height = 0;  // bitmap position, baseline at y = 0
     std::vector<std::uint8_t> pixels;
@@ -341,14 +347,14 @@ const LabelPainter::Impl::Mask& LabelPainter::Impl::mask(const std::string& text
   int x0 = 1 << 30, y0 = 1 << 30, x1 = -(1 << 30), y1 = -(1 << 30);  // ink bounds
   for (const char32_t cp : decodeUtf8(text)) {
     if (const FT_Error e = FT_Load_Char(face.get(), cp, FT_LOAD_RENDER)) {
-      throw RenderError("label '" + text + "': FreeType cannot render a character (error " +
-                        std::to_string(e) + ")");
+      throw RenderError("label '" + text + "'",
+                        "FreeType cannot render a character (error " + std::to_string(e) + ")");
     }
     const FT_GlyphSlot g = face->glyph;
     const FT_Bitmap& bm = g->bitmap;
     if (bm.width > 0 && bm.rows > 0) {
       if (bm.pixel_mode != FT_PIXEL_MODE_GRAY) {
-        throw RenderError("label '" + text + "': unexpected FreeType bitmap format");
+        throw RenderError("label '" + text + "'", "unexpected FreeType bitmap format");
       }
       Placed p;
       p.x = pen + g->bitmap_left;
@@ -368,7 +374,7 @@ const LabelPainter::Impl::Mask& LabelPainter::Impl::mask(const std::string& text
     }
     pen += static_cast<int>(g->advance.x >> 6);
   }
-  if (glyphs.empty()) throw RenderError("label '" + text + "' has nothing visible to draw");
+  if (glyphs.empty()) throw RenderError("label '" + text + "'", "nothing visible to draw");
   const int pad = std::max(1, pixel_height / 4);
   Mask m;
   m.width = x1 - x0 + 2 * pad;
@@ -394,7 +400,7 @@ LabelBox LabelPainter::measure(const std::string& text, int x, int y) {
 LabelBox LabelPainter::draw(Image& img, const std::string& text, int x, int y) {
   const Impl::Mask& m = impl_->mask(text);
   if (img.rgba.size() != static_cast<std::size_t>(img.width) * img.height * 4) {
-    throw RenderError("label '" + text + "': malformed image");
+    throw RenderError("label '" + text + "'", "malformed image");
   }
   for (int r = std::max(0, -y); r < m.height && y + r < img.height; ++r) {
     for (int c = std::max(0, -x); c < m.width && x + c < img.width; ++c) {
@@ -429,7 +435,7 @@ void renderRanked(const std::array<const synth::Animation*, 4>& clips, RankLayou
   std::vector<Member> members;
   for (std::size_t i = 0; i < clips.size(); ++i) {
     if (clips[i] == nullptr) {
-      throw RenderError("ranked composite: member " + std::to_string(i + 1) + " is missing");
+      throw RenderError("ranked composite", "member " + std::to_string(i + 1) + " is missing");
     }
     members.push_back({clips[i], std::to_string(i + 1)});
   }

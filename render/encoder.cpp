@@ -16,6 +16,7 @@
 #include <mutex>
 #include <system_error>
 
+#include "render/limits.h"
 #include "render/yuv.h"
 
 extern "C" {
@@ -68,27 +69,33 @@ std::string avErrorText(int err) {
   return buf.data();
 }
 
-// Throws RenderError("<what>: <libav's text>") for a negative libav return code.
-int check(int ret, const std::string& what) {
-  if (ret < 0) throw RenderError(what + ": " + avErrorText(ret));
+// The libav components whose failures the writers report as RenderError subjects.
+constexpr const char* kMuxer = "MP4 muxer";         // libavformat
+constexpr const char* kVideoCodec = "libx264";      // libavcodec's H.264 encoder
+constexpr const char* kAudioCodec = "AAC encoder";  // libavcodec's native AAC encoder
+constexpr const char* kResampler = "libswresample";
+
+// Throws RenderError(component, "<what>: <libav's text>") for a negative libav return code.
+int check(int ret, const std::string& component, const std::string& what) {
+  if (ret < 0) throw RenderError(component, what + ": " + avErrorText(ret));
   return ret;
 }
 
 FramePtr allocFrame() {
   FramePtr f(av_frame_alloc());
-  if (!f) throw RenderError("encoder: out of memory allocating a frame");
+  if (!f) throw RenderError("encoder", "out of memory allocating a frame");
   return f;
 }
 
 PacketPtr allocPacket() {
   PacketPtr p(av_packet_alloc());
-  if (!p) throw RenderError("encoder: out of memory allocating a packet");
+  if (!p) throw RenderError("encoder", "out of memory allocating a packet");
   return p;
 }
 
 CodecContextPtr allocCodecContext(const AVCodec* codec) {
   CodecContextPtr c(avcodec_alloc_context3(codec));
-  if (!c) throw RenderError("encoder: out of memory allocating a codec context");
+  if (!c) throw RenderError("encoder", "out of memory allocating a codec context");
   return c;
 }
 
@@ -143,17 +150,19 @@ const std::vector<std::string>& x264Presets() {
 }
 
 void validate(const EncodeOptions& o) {
+  // Subject "encode option <field>"; the message gives the value and the rule.
   auto fail = [](const std::string& field, const std::string& value, const std::string& rule) {
-    throw RenderError("invalid encode option " + field + " = " + value + ": " + rule);
+    throw RenderError("encode option " + field, "invalid value " + value + ": " + rule);
   };
-  auto size_ok = [](int v) { return v >= 16 && v <= 8192 && v % 2 == 0; };
-  if (!size_ok(o.width))
-    fail("width", std::to_string(o.width), "must be an even number in 16..8192");
-  if (!size_ok(o.height)) {
-    fail("height", std::to_string(o.height), "must be an even number in 16..8192");
-  }
-  if (o.fps < 1 || o.fps > 120) fail("fps", std::to_string(o.fps), "must be in 1..120");
-  if (o.crf < 0 || o.crf > 51) fail("crf", std::to_string(o.crf), "must be in 0..51");
+  const auto range = [](int lo, int hi) { return std::to_string(lo) + ".." + std::to_string(hi); };
+  auto size_ok = [](int v) { return v >= kMinVideoSize && v <= kMaxImageSize && v % 2 == 0; };
+  const std::string size_rule = "must be an even number in " + range(kMinVideoSize, kMaxImageSize);
+  if (!size_ok(o.width)) fail("width", std::to_string(o.width), size_rule);
+  if (!size_ok(o.height)) fail("height", std::to_string(o.height), size_rule);
+  if (o.fps < kMinVideoFps || o.fps > kMaxVideoFps)
+    fail("fps", std::to_string(o.fps), "must be in " + range(kMinVideoFps, kMaxVideoFps));
+  if (o.crf < kMinCrf || o.crf > kMaxCrf)
+    fail("crf", std::to_string(o.crf), "must be in " + range(kMinCrf, kMaxCrf));
   const auto& presets = x264Presets();
   if (std::find(presets.begin(), presets.end(), o.preset) == presets.end()) {
     std::string names;
@@ -229,9 +238,11 @@ struct Mp4Writer::Impl {
 
 void Mp4Writer::Impl::openVideo() {
   const AVCodec* codec = avcodec_find_encoder_by_name("libx264");
-  if (codec == nullptr) throw RenderError(where() + ": the libx264 encoder is not available");
+  if (codec == nullptr) {
+    throw RenderError(kVideoCodec, where() + ": the libx264 encoder is not available");
+  }
   video.stream = avformat_new_stream(format.get(), nullptr);
-  if (video.stream == nullptr) throw RenderError(where() + ": cannot add the video stream");
+  if (video.stream == nullptr) throw RenderError(kMuxer, where() + ": cannot add the video stream");
   video.codec = allocCodecContext(codec);
   AVCodecContext* c = video.codec.get();
   c->width = options.width;
@@ -250,12 +261,14 @@ void Mp4Writer::Impl::openVideo() {
   // 0 = x264's automatic thread count (1.5 x cores frame threads + lookahead), as the ffmpeg
   // command line does: on the 2-core machine, 3 frame threads.
   c->thread_count = 0;
-  check(av_opt_set(c->priv_data, "preset", options.preset.c_str(), 0), where() + ": x264 preset");
-  check(av_opt_set(c->priv_data, "crf", std::to_string(options.crf).c_str(), 0),
+  check(av_opt_set(c->priv_data, "preset", options.preset.c_str(), 0), kVideoCodec,
+        where() + ": x264 preset");
+  check(av_opt_set(c->priv_data, "crf", std::to_string(options.crf).c_str(), 0), kVideoCodec,
         where() + ": x264 crf");
   if ((format->oformat->flags & AVFMT_GLOBALHEADER) != 0) c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
-  check(avcodec_open2(c, codec, nullptr), where() + ": opening libx264");
-  check(avcodec_parameters_from_context(video.stream->codecpar, c), where() + ": video parameters");
+  check(avcodec_open2(c, codec, nullptr), kVideoCodec, where() + ": opening libx264");
+  check(avcodec_parameters_from_context(video.stream->codecpar, c), kVideoCodec,
+        where() + ": video parameters");
   video.stream->time_base = c->time_base;  // a hint; the muxer may choose a finer one
   video.stream->avg_frame_rate = c->framerate;
   video.stream->r_frame_rate = c->framerate;
@@ -264,37 +277,43 @@ void Mp4Writer::Impl::openVideo() {
   video.frame->format = c->pix_fmt;
   video.frame->width = c->width;
   video.frame->height = c->height;
-  check(av_frame_get_buffer(video.frame.get(), 0), where() + ": allocating the video frame");
+  check(av_frame_get_buffer(video.frame.get(), 0), kVideoCodec,
+        where() + ": allocating the video frame");
   video.packet = allocPacket();
 }
 
 void Mp4Writer::Impl::openAudio() {
   const AVCodec* codec = avcodec_find_encoder_by_name("aac");
-  if (codec == nullptr) throw RenderError(where() + ": the AAC encoder is not available");
+  if (codec == nullptr)
+    throw RenderError(kAudioCodec, where() + ": the AAC encoder is not available");
   audio.stream = avformat_new_stream(format.get(), nullptr);
-  if (audio.stream == nullptr) throw RenderError(where() + ": cannot add the audio stream");
+  if (audio.stream == nullptr) throw RenderError(kMuxer, where() + ": cannot add the audio stream");
   audio.codec = allocCodecContext(codec);
   AVCodecContext* c = audio.codec.get();
   c->sample_fmt = AV_SAMPLE_FMT_FLTP;
   c->sample_rate = options.audio_rate;
   const AVChannelLayout mono = AV_CHANNEL_LAYOUT_MONO;
-  check(av_channel_layout_copy(&c->ch_layout, &mono), where() + ": audio channel layout");
+  check(av_channel_layout_copy(&c->ch_layout, &mono), kAudioCodec,
+        where() + ": audio channel layout");
   c->bit_rate = 96000;  // mono speech
   c->time_base = AVRational{1, options.audio_rate};
   if ((format->oformat->flags & AVFMT_GLOBALHEADER) != 0) c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
   // The "fast" coder (not the default two-loop search) encodes the speech in a third of the
   // time, 10 s in ~40 ms instead of ~140 ms on the 2-core machine: a fixed cost of every clip.
-  check(av_opt_set(c->priv_data, "aac_coder", "fast", 0), where() + ": AAC coder");
-  check(avcodec_open2(c, codec, nullptr), where() + ": opening the AAC encoder");
-  check(avcodec_parameters_from_context(audio.stream->codecpar, c), where() + ": audio parameters");
+  check(av_opt_set(c->priv_data, "aac_coder", "fast", 0), kAudioCodec, where() + ": AAC coder");
+  check(avcodec_open2(c, codec, nullptr), kAudioCodec, where() + ": opening the AAC encoder");
+  check(avcodec_parameters_from_context(audio.stream->codecpar, c), kAudioCodec,
+        where() + ": audio parameters");
   audio.stream->time_base = c->time_base;
 
   audio.frame = allocFrame();
   audio.frame->format = c->sample_fmt;
   audio.frame->sample_rate = c->sample_rate;
   audio.frame->nb_samples = c->frame_size > 0 ? c->frame_size : 1024;
-  check(av_channel_layout_copy(&audio.frame->ch_layout, &c->ch_layout), where() + ": audio layout");
-  check(av_frame_get_buffer(audio.frame.get(), 0), where() + ": allocating the audio frame");
+  check(av_channel_layout_copy(&audio.frame->ch_layout, &c->ch_layout), kAudioCodec,
+        where() + ": audio layout");
+  check(av_frame_get_buffer(audio.frame.get(), 0), kAudioCodec,
+        where() + ": allocating the audio frame");
   audio.packet = allocPacket();
 }
 
@@ -312,15 +331,15 @@ Mp4Writer::Mp4Writer(const std::string& path, const EncodeOptions& options, bool
 
   AVFormatContext* raw = nullptr;
   // The format is named: the temporary's ".partial" suffix says nothing.
-  check(avformat_alloc_output_context2(&raw, nullptr, "mp4", m.temp.path().c_str()),
+  check(avformat_alloc_output_context2(&raw, nullptr, "mp4", m.temp.path().c_str()), kMuxer,
         m.where() + ": creating the MP4 muxer");
   m.format.reset(raw);
 
   m.openVideo();
   if (with_audio) m.openAudio();
 
-  check(avio_open(&m.format->pb, m.temp.path().c_str(), AVIO_FLAG_WRITE),
-        "cannot open '" + m.temp.path() + "' for writing (output '" + path + "')");
+  check(avio_open(&m.format->pb, m.temp.path().c_str(), AVIO_FLAG_WRITE), path,
+        "cannot open '" + m.temp.path() + "' for writing");
 
   AVDictionary* mux_options = nullptr;
   // faststart: after the media data is written, the trailer rewrites the file with the 'moov'
@@ -328,7 +347,7 @@ Mp4Writer::Mp4Writer(const std::string& path, const EncodeOptions& options, bool
   av_dict_set(&mux_options, "movflags", "+faststart", 0);
   const int ret = avformat_write_header(m.format.get(), &mux_options);
   av_dict_free(&mux_options);
-  check(ret, m.where() + ": writing the MP4 header");
+  check(ret, kMuxer, m.where() + ": writing the MP4 header");
 }
 
 Mp4Writer::~Mp4Writer() = default;  // an unfinished file is closed, then removed (Impl order)
@@ -339,18 +358,18 @@ void Mp4Writer::Impl::muxAudioUpTo(std::int64_t ts, AVRational tb, bool bounded)
   while (!audio.pending.empty()) {
     AVPacket* p = audio.pending.front().get();
     if (bounded && av_compare_ts(p->dts, audio.stream->time_base, ts, tb) > 0) break;
-    check(av_interleaved_write_frame(format.get(), p), where() + ": writing audio");
+    check(av_interleaved_write_frame(format.get(), p), kMuxer, where() + ": writing audio");
     audio.pending.pop_front();
   }
 }
 
 void Mp4Writer::Impl::encodeVideo(const AVFrame* frame) {
   AVCodecContext* c = video.codec.get();
-  check(avcodec_send_frame(c, frame), where() + ": sending a frame to libx264");
+  check(avcodec_send_frame(c, frame), kVideoCodec, where() + ": sending a frame to libx264");
   for (;;) {
     const int ret = avcodec_receive_packet(c, video.packet.get());
     if (ret == AVERROR(EAGAIN) || ret == AVERROR_EOF) break;
-    check(ret, where() + ": encoding video");
+    check(ret, kVideoCodec, where() + ": encoding video");
     AVPacket* p = video.packet.get();
     if (p->duration == 0) p->duration = 1;  // one frame, in 1/fps (gives the last frame its length)
     av_packet_rescale_ts(p, c->time_base, video.stream->time_base);
@@ -358,7 +377,7 @@ void Mp4Writer::Impl::encodeVideo(const AVFrame* frame) {
     // Audio packets that start no later than this video packet go first, so the muxer gets
     // both streams in time order and never has to hold more than a packet or two.
     if (with_audio) muxAudioUpTo(p->dts, video.stream->time_base);
-    check(av_interleaved_write_frame(format.get(), p), where() + ": writing video");
+    check(av_interleaved_write_frame(format.get(), p), kMuxer, where() + ": writing video");
   }
 }
 
@@ -377,7 +396,7 @@ void Mp4Writer::writeVideoFrame(const Image& rgba) {
   }
   AVFrame* f = m.video.frame.get();
   // The encoder may still reference the previous frame's buffers.
-  check(av_frame_make_writable(f), m.where() + ": making the video frame writable");
+  check(av_frame_make_writable(f), kVideoCodec, m.where() + ": making the video frame writable");
   rgbaToYuv420(
       rgba, {f->data[0], f->linesize[0], f->data[1], f->linesize[1], f->data[2], f->linesize[2]});
   f->pts = m.video.next_pts++;
@@ -386,11 +405,12 @@ void Mp4Writer::writeVideoFrame(const Image& rgba) {
 
 void Mp4Writer::Impl::sendAudio(const AVFrame* frame) {
   AVCodecContext* c = audio.codec.get();
-  check(avcodec_send_frame(c, frame), where() + ": sending samples to the AAC encoder");
+  check(avcodec_send_frame(c, frame), kAudioCodec,
+        where() + ": sending samples to the AAC encoder");
   for (;;) {
     const int ret = avcodec_receive_packet(c, audio.packet.get());
     if (ret == AVERROR(EAGAIN) || ret == AVERROR_EOF) break;
-    check(ret, where() + ": encoding audio");
+    check(ret, kAudioCodec, where() + ": encoding audio");
     PacketPtr p = allocPacket();
     av_packet_move_ref(p.get(), audio.packet.get());
     av_packet_rescale_ts(p.get(), c->time_base, audio.stream->time_base);
@@ -418,9 +438,9 @@ void Mp4Writer::writeAudio(const std::vector<std::int16_t>& mono, int sample_rat
   AVChannelLayout layout = AV_CHANNEL_LAYOUT_MONO;  // (swr takes non-const pointers)
   check(swr_alloc_set_opts2(&raw, &layout, AV_SAMPLE_FMT_FLTP, c->sample_rate, &layout,
                             AV_SAMPLE_FMT_S16, sample_rate, 0, nullptr),
-        m.where() + ": creating the resampler");
+        kResampler, m.where() + ": creating the resampler");
   SwrPtr swr(raw);
-  check(swr_init(swr.get()), m.where() + ": initialising the resampler");
+  check(swr_init(swr.get()), kResampler, m.where() + ": initialising the resampler");
   const auto in_count = static_cast<int>(mono.size());
   // The output has exactly the input's duration: n_out = round(n_in * out_rate / in_rate).
   const std::int64_t expected =
@@ -431,12 +451,12 @@ void Mp4Writer::writeAudio(const std::vector<std::int16_t>& mono, int sample_rat
   const std::uint8_t* in_planes[1] = {reinterpret_cast<const std::uint8_t*>(mono.data())};
   int got =
       check(swr_convert(swr.get(), out_planes, static_cast<int>(out.size()), in_planes, in_count),
-            m.where() + ": resampling");
+            kResampler, m.where() + ": resampling");
   // Drain the filter's delay (swresample's output is aligned with its input: sample 0 out is
   // at t = 0).
   out_planes[0] = reinterpret_cast<std::uint8_t*>(out.data() + got);
   got += check(swr_convert(swr.get(), out_planes, static_cast<int>(out.size()) - got, nullptr, 0),
-               m.where() + ": resampling");
+               kResampler, m.where() + ": resampling");
   out.resize(static_cast<std::size_t>(std::min<std::int64_t>(got, expected)));
 
   AVFrame* f = m.audio.frame.get();
@@ -444,7 +464,7 @@ void Mp4Writer::writeAudio(const std::vector<std::int16_t>& mono, int sample_rat
   const bool small_last = (c->codec->capabilities & AV_CODEC_CAP_SMALL_LAST_FRAME) != 0;
   for (std::size_t offset = 0; offset < out.size();
        offset += static_cast<std::size_t>(frame_size)) {
-    check(av_frame_make_writable(f), m.where() + ": making the audio frame writable");
+    check(av_frame_make_writable(f), kAudioCodec, m.where() + ": making the audio frame writable");
     const auto n = static_cast<int>(std::min<std::size_t>(frame_size, out.size() - offset));
     auto* dst = reinterpret_cast<float*>(f->data[0]);
     std::copy_n(out.data() + offset, n, dst);
@@ -465,8 +485,8 @@ void Mp4Writer::finish() {
   if (m.video.next_pts == 0) throw RenderError(m.where() + ": no video frame was written");
   m.encodeVideo(nullptr);  // flush x264's lookahead and B-frames
   if (m.with_audio) m.muxAllAudio();
-  check(av_write_trailer(m.format.get()), m.where() + ": writing the MP4 index");
-  check(avio_closep(&m.format->pb), m.where() + ": closing '" + m.temp.path() + "'");
+  check(av_write_trailer(m.format.get()), kMuxer, m.where() + ": writing the MP4 index");
+  check(avio_closep(&m.format->pb), m.path, "closing '" + m.temp.path() + "'");
   commit(m.temp, m.path);
   m.finished = true;
 }

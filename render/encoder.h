@@ -10,18 +10,21 @@
 
 #include "render/error.h"
 #include "render/image.h"
+#include "render/limits.h"
 
 namespace gesturelab::render {
 
 struct EncodeOptions {
-  int width = 640, height = 480;    // pixels; even, 16..8192 (yuv420p halves both)
-  int fps = 25;                     // frames per second, 1..120; video time base is 1/fps
-  int crf = 23;                     // x264 constant rate factor, 0 (lossless) .. 51
+  // Pixels; even, kMinVideoSize..kMaxImageSize (render/limits.h; yuv420p halves both).
+  int width = 640, height = 480;
+  int fps = 25;  // frames per second, kMinVideoFps..kMaxVideoFps; time base 1/fps
+  int crf = 23;  // x264 constant rate factor, kMinCrf (lossless) .. kMaxCrf
   std::string preset = "veryfast";  // an x264 preset name (ultrafast .. placebo)
   int audio_rate = 48000;           // AAC sample rate, Hz (one of the AAC rates, 8000..96000)
 };
 
-// Throws RenderError naming the offending field and its allowed range.
+// Throws RenderError whose subject() is "encode option <field>" (width, height, fps, crf,
+// preset, audio_rate) and whose message gives the value and its allowed range.
 void validate(const EncodeOptions& options);
 
 // The x264 preset names accepted by validate(), fastest first.

@@ -208,7 +208,7 @@ class MannequinBuilder {
 
   int joint(const std::string& name) const {
     const int j = skel_.find(name);
-    if (j < 0) throw RenderError("mannequin: the skeleton has no joint '" + name + "'");
+    if (j < 0) throw RenderError("mannequin", "the skeleton has no joint '" + name + "'");
     return j;
   }
   dvec3 pos(const std::string& name) const { return rest_[static_cast<std::size_t>(joint(name))]; }

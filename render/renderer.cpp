@@ -23,6 +23,7 @@
 #include <glm/ext/matrix_clip_space.hpp>
 #include <glm/ext/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -165,11 +166,14 @@ GlName makeProgram() {
 void checkGl(const char* where) {
   const GLenum err = glGetError();
   if (err != GL_NO_ERROR) {
-    throw RenderError(std::string("OpenGL error 0x") + [](GLenum e) {
-      char buf[16];
-      std::snprintf(buf, sizeof buf, "%04x", static_cast<unsigned>(e));
-      return std::string(buf);
-    }(err) + " in " + where);
+    throw RenderError(
+        "OpenGL", std::string("error 0x") +
+                      [](GLenum e) {
+                        char buf[16];
+                        std::snprintf(buf, sizeof buf, "%04x", static_cast<unsigned>(e));
+                        return std::string(buf);
+                      }(err) +
+                      " in " + where);
   }
 }
 
@@ -185,7 +189,7 @@ GlName compileShader(GLenum type, const std::string& source, const char* what) {
     glGetShaderiv(shader.get(), GL_INFO_LOG_LENGTH, &len);
     std::string log(static_cast<std::size_t>(std::max(len, 1)), '\0');
     glGetShaderInfoLog(shader.get(), len, nullptr, log.data());
-    throw RenderError(std::string("cannot compile the ") + what + " shader: " + log);
+    throw RenderError("shader", std::string("cannot compile the ") + what + " shader: " + log);
   }
   return shader;
 }
@@ -242,15 +246,38 @@ glm::dmat4 skinMatrix(const glm::dmat3& rot, const glm::dvec3& pos, const glm::d
   return m;
 }
 
-void validateOptions(const RenderOptions& o) {
-  const auto bad = [](int v) { return v < 2 || v > kMaxImageSize || v % 2 != 0; };
-  if (bad(o.width) || bad(o.height)) {
-    throw RenderError("render size " + std::to_string(o.width) + "x" + std::to_string(o.height) +
-                      " is invalid: width and height must be even and in 2.." +
-                      std::to_string(kMaxImageSize));
+// The layer of each joint: the arms are the shoulder joints and everything below them
+// (parents come before children); every other joint is static.
+std::vector<Layer> jointLayers(const synth::Skeleton& skeleton) {
+  const int joints = static_cast<int>(skeleton.joints.size());
+  std::vector<Layer> layer_of(static_cast<std::size_t>(joints), Layer::Static);
+  for (int j = 0; j < joints; ++j) {
+    const synth::Joint& joint = skeleton.joints[static_cast<std::size_t>(j)];
+    Layer& l = layer_of[static_cast<std::size_t>(j)];
+    if (joint.name == "r_shoulder")
+      l = Layer::RightArm;
+    else if (joint.name == "l_shoulder")
+      l = Layer::LeftArm;
+    else if (joint.parent >= 0)
+      l = layer_of[static_cast<std::size_t>(joint.parent)];
   }
-  if (o.samples < 0) {
-    throw RenderError("render samples " + std::to_string(o.samples) + " must be >= 0");
+  return layer_of;
+}
+
+// The smallest even image size (the renderer's frames have even sides, for yuv420 video).
+constexpr int kMinEvenImageSize = kMinImageSize + kMinImageSize % 2;
+
+void validateOptions(const RenderOptions& o) {
+  const auto bad = [](int v) { return v < kMinImageSize || v > kMaxImageSize || v % 2 != 0; };
+  if (bad(o.width) || bad(o.height)) {
+    throw RenderError("render option size",
+                      std::to_string(o.width) + "x" + std::to_string(o.height) +
+                          " is invalid: width and height must be even and in " +
+                          std::to_string(kMinEvenImageSize) + ".." + std::to_string(kMaxImageSize));
+  }
+  if (o.samples < kMinSamples) {
+    throw RenderError("render option samples",
+                      std::to_string(o.samples) + " must be >= " + std::to_string(kMinSamples));
   }
 }
 
@@ -341,6 +368,23 @@ struct BodyRenderer::Impl {
   std::vector<glm::dmat4> skin;   // per slot, double precision (bounds)
   std::vector<glm::mat4> models;  // per slot, uploaded
 
+  // The constructor's steps, in this order (see their definitions).
+  static void createContext(Impl& d);
+  static void buildProgram(Impl& d);
+  static void setCameraAndPalette(Impl& d);
+  static void buildGeometry(Impl& d);
+  static void uploadGeometry(Impl& d, const std::vector<GpuVertex>& vertices,
+                             const std::vector<std::uint32_t>& body_idx);
+  static void createTargets(Impl& d);
+  static void setFixedState(Impl& d);
+
+  // render()'s steps (see their definitions).
+  static void poseSlots(Impl& d, const synth::AnimationFrame& frame, double mouth_open);
+  static bool useStaticLayer(Impl& d, bool& rebuilt);
+  static void drawMarkers(const Impl& d);
+  static void drawLayered(Impl& d, GLuint work, bool rebuilt);
+  static void drawDirect(Impl& d, GLuint work);
+
   ~Impl() {
     if (context) {
       try {
@@ -352,17 +396,10 @@ struct BodyRenderer::Impl {
   }
 };
 
-BodyRenderer::BodyRenderer(const synth::Skeleton& skeleton, const RenderOptions& options)
-    : impl_(std::make_unique<Impl>()) {
-  validateOptions(options);
-  Impl& d = *impl_;
-  d.skeleton = skeleton;
-  d.options = options;
-  d.mannequin = buildMannequin(skeleton);
-  const int joints = static_cast<int>(skeleton.joints.size());
-  d.slot_count = joints + 1;
-  if (d.slot_count > 255) throw RenderError("skeleton has too many joints for the renderer");
-
+// Context and limits: creates the GL context and checks the options and the skeleton against
+// the implementation's limits (GL_MAX_SAMPLES, GL_MAX_VERTEX_UNIFORM_COMPONENTS); sets samples.
+void BodyRenderer::Impl::createContext(Impl& d) {
+  const RenderOptions& options = d.options;
   // The default framebuffer is unused (everything is drawn into FBOs): keep it tiny.
   d.context = createOsMesaContext(2, 2);
   d.context->makeCurrent();
@@ -371,16 +408,20 @@ BodyRenderer::BodyRenderer(const synth::Skeleton& skeleton, const RenderOptions&
   glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
   glGetIntegerv(GL_MAX_VERTEX_UNIFORM_COMPONENTS, &max_uniforms);
   if (options.samples > max_samples) {
-    throw RenderError("render samples " + std::to_string(options.samples) +
-                      " exceed GL_MAX_SAMPLES = " + std::to_string(max_samples));
+    throw RenderError("render option samples",
+                      std::to_string(options.samples) +
+                          " exceed GL_MAX_SAMPLES = " + std::to_string(max_samples));
   }
   d.samples = options.samples > 1 ? options.samples : 1;
   if ((d.slot_count + 1) * 16 + 3 * static_cast<int>(kMaterialCount) > max_uniforms) {
-    throw RenderError("skeleton has too many joints for GL_MAX_VERTEX_UNIFORM_COMPONENTS = " +
-                      std::to_string(max_uniforms));
+    throw RenderError("skeleton", "too many joints for GL_MAX_VERTEX_UNIFORM_COMPONENTS = " +
+                                      std::to_string(max_uniforms));
   }
+}
 
-  // Shaders.
+// Shaders: compiles the vertex and fragment shaders for d.slot_count slots and links d.program,
+// which is left in use; sets d.u_model.
+void BodyRenderer::Impl::buildProgram(Impl& d) {
   const std::string header = "#version 330 core\n#define SLOTS " + std::to_string(d.slot_count) +
                              "\n#define MATERIALS " + std::to_string(kMaterialCount) + "\n";
   GlName vs = compileShader(GL_VERTEX_SHADER, header + kVertexShader, "vertex");
@@ -396,14 +437,18 @@ BodyRenderer::BodyRenderer(const synth::Skeleton& skeleton, const RenderOptions&
     glGetProgramiv(d.program.get(), GL_INFO_LOG_LENGTH, &len);
     std::string log(static_cast<std::size_t>(std::max(len, 1)), '\0');
     glGetProgramInfoLog(d.program.get(), len, nullptr, log.data());
-    throw RenderError("cannot link the body shader program: " + log);
+    throw RenderError("shader", "cannot link the body shader program: " + log);
   }
   glDetachShader(d.program.get(), vs.get());
   glDetachShader(d.program.get(), fs.get());
   glUseProgram(d.program.get());
   d.u_model = glGetUniformLocation(d.program.get(), "u_model");
+}
 
-  // Camera (see renderer.h): contain-fit the framing box on the plane z = 0.
+// Camera and palette uniforms (see renderer.h): contain-fits the framing box on the plane z = 0,
+// sets d.view_proj (world -> clip, unmirrored) and uploads its y-mirrored copy and the palette.
+void BodyRenderer::Impl::setCameraAndPalette(Impl& d) {
+  const RenderOptions& options = d.options;
   const double aspect = static_cast<double>(options.width) / options.height;
   const double half_h = std::max(0.5 * (kFrameTop - kFrameBottom), kFrameHalfWidth / aspect);
   const double fovy = 2.0 * std::atan(half_h / kCameraDistance);
@@ -426,24 +471,19 @@ BodyRenderer::BodyRenderer(const synth::Skeleton& skeleton, const RenderOptions&
   glUniform3fv(glGetUniformLocation(d.program.get(), "u_palette"),
                static_cast<GLsizei>(kMaterialCount), palette.data());
   glUniform1i(glGetUniformLocation(d.program.get(), "u_lit"), options.flat_colour ? 0 : 1);
+}
 
-  // Geometry, uploaded once: body parts first, wrist markers last.
+// Mesh upload: builds the vertices of every mannequin part in rest-pose world coordinates with
+// their slots and materials, the parts' bounding boxes and layers, and the index order (static
+// parts, mouth and arms, markers); checks the skinning's joint indices; uploads them.
+void BodyRenderer::Impl::buildGeometry(Impl& d) {
+  const synth::Skeleton& skeleton = d.skeleton;
+  const int joints = static_cast<int>(skeleton.joints.size());
   d.rest = synth::forwardKinematics(skeleton, synth::restPose(skeleton));
   std::vector<GpuVertex> vertices;
   std::vector<std::uint32_t> static_idx, dynamic_idx, marker_idx;
   const auto toSlot = [&](int joint) { return static_cast<std::uint8_t>(joint); };
-  // The arms: the shoulder joints and everything below them (parents come before children).
-  std::vector<Layer> layer_of(static_cast<std::size_t>(joints), Layer::Static);
-  for (int j = 0; j < joints; ++j) {
-    const synth::Joint& joint = skeleton.joints[static_cast<std::size_t>(j)];
-    Layer& l = layer_of[static_cast<std::size_t>(j)];
-    if (joint.name == "r_shoulder")
-      l = Layer::RightArm;
-    else if (joint.name == "l_shoulder")
-      l = Layer::LeftArm;
-    else if (joint.parent >= 0)
-      l = layer_of[static_cast<std::size_t>(joint.parent)];
-  }
+  const std::vector<Layer> layer_of = jointLayers(skeleton);
   for (const PartMesh& part : d.mannequin.parts) {
     if (part.positions.empty()) continue;
     const auto base = static_cast<std::uint32_t>(vertices.size());
@@ -502,7 +542,8 @@ BodyRenderer::BodyRenderer(const synth::Skeleton& skeleton, const RenderOptions&
   for (const PartMesh& part : d.mannequin.parts) {
     for (const SkinWeight& sw : part.skin) {
       if (sw.joint_a < 0 || sw.joint_a >= joints || sw.joint_b < 0 || sw.joint_b >= joints) {
-        throw RenderError("mannequin part '" + part.name + "' is skinned to a joint out of range");
+        throw RenderError("mannequin",
+                          "part '" + part.name + "' is skinned to a joint out of range");
       }
     }
   }
@@ -512,7 +553,13 @@ BodyRenderer::BodyRenderer(const synth::Skeleton& skeleton, const RenderOptions&
   std::vector<std::uint32_t> body_idx = std::move(static_idx);
   body_idx.insert(body_idx.end(), dynamic_idx.begin(), dynamic_idx.end());
   body_idx.insert(body_idx.end(), marker_idx.begin(), marker_idx.end());
+  uploadGeometry(d, vertices, body_idx);
+}
 
+// Uploads the vertex and index buffers into a new d.vao / d.vbo / d.ibo and describes the vertex
+// layout (GpuVertex) to the shaders.
+void BodyRenderer::Impl::uploadGeometry(Impl& d, const std::vector<GpuVertex>& vertices,
+                                        const std::vector<std::uint32_t>& body_idx) {
   d.vao = makeVertexArray();
   glBindVertexArray(d.vao.get());
   d.vbo = makeBuffer();
@@ -540,8 +587,12 @@ BodyRenderer::BodyRenderer(const synth::Skeleton& skeleton, const RenderOptions&
   glEnableVertexAttribArray(4);
   glVertexAttribPointer(4, 1, GL_UNSIGNED_BYTE, GL_TRUE, stride,
                         reinterpret_cast<const void*>(offsetof(GpuVertex, weight_b)));
+}
 
-  // Render targets.
+// Framebuffers, all width x height: the single-sample resolve/readback target, the multisample
+// work target when samples > 1, and the cached static layer's when the options ask for it.
+void BodyRenderer::Impl::createTargets(Impl& d) {
+  const RenderOptions& options = d.options;
   const int w = options.width, h = options.height;
   auto attach = [](GLuint fbo, const GlName& colour, const GlName& depth) {
     glBindFramebuffer(GL_FRAMEBUFFER, fbo);
@@ -551,7 +602,7 @@ BodyRenderer::BodyRenderer(const synth::Skeleton& skeleton, const RenderOptions&
     }
     const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
     if (status != GL_FRAMEBUFFER_COMPLETE) {
-      throw RenderError("render framebuffer incomplete (status " + std::to_string(status) + ")");
+      throw RenderError("framebuffer", "incomplete (status " + std::to_string(status) + ")");
     }
   };
   d.fbo = makeFramebuffer();
@@ -572,8 +623,13 @@ BodyRenderer::BodyRenderer(const synth::Skeleton& skeleton, const RenderOptions&
     d.static_depth = makeStorage(GL_DEPTH_COMPONENT24, d.samples, w, h);
     attach(d.static_fbo.get(), d.static_colour, d.static_depth);
   }
+}
 
-  // Fixed state (the context is ours alone).
+// Fixed GL state (the context is ours alone): viewport, culling for the mirrored projection,
+// depth test, multisampling, the background clear colour; clears the resolve target.
+void BodyRenderer::Impl::setFixedState(Impl& d) {
+  const RenderOptions& options = d.options;
+  const int w = options.width, h = options.height;
   glViewport(0, 0, w, h);
   glEnable(GL_CULL_FACE);
   glCullFace(GL_BACK);
@@ -586,7 +642,24 @@ BodyRenderer::BodyRenderer(const synth::Skeleton& skeleton, const RenderOptions&
   glBindFramebuffer(GL_FRAMEBUFFER, d.fbo.get());
   glClear(GL_COLOR_BUFFER_BIT);  // the background everywhere (Mode::None)
   checkGl("BodyRenderer setup");
+}
 
+BodyRenderer::BodyRenderer(const synth::Skeleton& skeleton, const RenderOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  validateOptions(options);
+  Impl& d = *impl_;
+  d.skeleton = skeleton;
+  d.options = options;
+  d.mannequin = buildMannequin(skeleton);
+  const int joints = static_cast<int>(skeleton.joints.size());
+  d.slot_count = joints + 1;
+  if (d.slot_count > 255) throw RenderError("skeleton", "too many joints for the renderer");
+  Impl::createContext(d);
+  Impl::buildProgram(d);
+  Impl::setCameraAndPalette(d);
+  Impl::buildGeometry(d);
+  Impl::createTargets(d);
+  Impl::setFixedState(d);
   d.pose = synth::restPose(d.skeleton);
   d.skin.assign(static_cast<std::size_t>(d.slot_count), glm::dmat4(1.0));
   d.models.assign(static_cast<std::size_t>(d.slot_count), glm::mat4(1.0f));
@@ -594,16 +667,19 @@ BodyRenderer::BodyRenderer(const synth::Skeleton& skeleton, const RenderOptions&
 
 BodyRenderer::~BodyRenderer() = default;
 
-void BodyRenderer::render(const synth::AnimationFrame& frame, double mouth_open, Image& out) {
-  Impl& d = *impl_;
-  const std::size_t joints = d.skeleton.joints.size();
+namespace {
+
+// Throws RenderError unless `frame` has one finite rotation per joint of a `joints`-joint
+// skeleton and a finite root, and mouth_open is in [0, 1].
+void validateFrame(const synth::AnimationFrame& frame, double mouth_open, std::size_t joints) {
   if (frame.euler.size() != joints) {
-    throw RenderError("animation frame at t=" + std::to_string(frame.t) + " has " +
-                      std::to_string(frame.euler.size()) + " joint rotations, the skeleton has " +
-                      std::to_string(joints) + " joints");
+    throw RenderError("animation frame", "at t=" + std::to_string(frame.t) + " has " +
+                                             std::to_string(frame.euler.size()) +
+                                             " joint rotations, the skeleton has " +
+                                             std::to_string(joints) + " joints");
   }
   if (!std::isfinite(mouth_open) || mouth_open < 0.0 || mouth_open > 1.0) {
-    throw RenderError("mouth opening " + std::to_string(mouth_open) + " is outside [0, 1]");
+    throw RenderError("mouth opening", std::to_string(mouth_open) + " is outside [0, 1]");
   }
   const auto finite = [](const glm::dvec3& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
@@ -611,18 +687,59 @@ void BodyRenderer::render(const synth::AnimationFrame& frame, double mouth_open,
   bool ok = finite(frame.root);
   for (const glm::dvec3& e : frame.euler) ok = ok && finite(e);
   if (!ok) {
-    throw RenderError("animation frame at t=" + std::to_string(frame.t) +
-                      " has a non-finite root position or joint rotation");
+    throw RenderError("animation frame", "at t=" + std::to_string(frame.t) +
+                                             " has a non-finite root position or joint rotation");
   }
-  d.context->makeCurrent();
+}
 
+// Copies rectangle r (GL window coordinates) of the `what` buffers from framebuffer `from` to
+// the same place in `to`. Blits (restore, resolve) run with the scissor test off: GL would clip
+// them to it, and Mesa turns an unscissored blit between equal formats and sample counts (the
+// restore) into a plain copy.
+void blitRect(GLuint from, GLuint to, const Rect& r, GLbitfield what) {
+  if (r.empty()) return;
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, from);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
+  glBlitFramebuffer(r.x0, r.y0, r.x1, r.y1, r.x0, r.y0, r.x1, r.y1, what, GL_NEAREST);
+}
+
+// Draws `count` indices from index `first` of the bound index buffer as triangles.
+void drawRange(GLsizei first, GLsizei count) {
+  if (count <= 0) return;
+  glDrawElements(
+      GL_TRIANGLES, count, GL_UNSIGNED_INT,
+      reinterpret_cast<const void*>(static_cast<std::size_t>(first) * sizeof(std::uint32_t)));
+}
+
+// Merges overlapping rectangles of regions[0, n) until none overlap; returns the new count.
+std::size_t mergeOverlapping(std::span<Rect> regions, std::size_t n) {
+  for (bool merged = true; merged;) {
+    merged = false;
+    for (std::size_t i = 0; i < n && !merged; ++i) {
+      for (std::size_t j = i + 1; j < n && !merged; ++j) {
+        if (!regions[i].intersects(regions[j])) continue;
+        regions[i] = unite(regions[i], regions[j]);
+        regions[j] = regions[--n];
+        merged = true;
+      }
+    }
+  }
+  return n;
+}
+
+}  // namespace
+
+// Poses the slots: forward kinematics of the frame into d.skin (rest-pose world -> posed world
+// per joint), the mouth slot as the head's transform after a vertical scale about the mouth
+// centre (rest world) by mouth_open, and their single-precision copies in d.models.
+void BodyRenderer::Impl::poseSlots(Impl& d, const synth::AnimationFrame& frame, double mouth_open) {
+  const std::size_t joints = d.skeleton.joints.size();
   for (std::size_t j = 0; j < joints; ++j)
     d.pose.local[j] = synth::eulerZXYToMatrix(frame.euler[j]);
   d.pose.root = frame.root;
   const std::vector<glm::dvec3> pos = synth::forwardKinematics(d.skeleton, d.pose, &d.world_rot);
   for (std::size_t j = 0; j < joints; ++j)
     d.skin[j] = skinMatrix(d.world_rot[j], pos[j], d.rest[j]);
-  // Mouth: the head's transform after a vertical scale about the mouth centre (rest world).
   const auto head = static_cast<std::size_t>(d.mannequin.head_joint);
   const glm::dvec3 c = d.rest[head] + glm::dvec3(d.mannequin.mouth_centre);
   const double sy = kMouthClosedScale + (1.0 - kMouthClosedScale) * mouth_open;
@@ -630,45 +747,18 @@ void BodyRenderer::render(const synth::AnimationFrame& frame, double mouth_open,
                    glm::scale(glm::dmat4(1.0), glm::dvec3(1.0, sy, 1.0)) *
                    glm::translate(glm::dmat4(1.0), -c);
   for (std::size_t k = 0; k < d.skin.size(); ++k) d.models[k] = glm::mat4(d.skin[k]);
+}
 
-  // Only screen rectangles that contain what moved are cleared or restored, drawn and resolved
-  // (on llvmpipe every multisample pixel cleared, drawn or resolved costs).
-  const int w = d.options.width, h = d.options.height;
-  const Rect full{0, 0, w, h};
-  const GLuint work = d.samples > 1 ? d.ms_fbo.get() : d.fbo.get();
-  // Blits (restore, resolve) run with the scissor test off: GL would clip them to it, and Mesa
-  // turns an unscissored blit between equal formats and sample counts (the restore) into a
-  // plain copy.
-  const auto blit = [&](GLuint from, GLuint to, const Rect& r, GLbitfield what) {
-    if (r.empty()) return;
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, from);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
-    glBlitFramebuffer(r.x0, r.y0, r.x1, r.y1, r.x0, r.y0, r.x1, r.y1, what, GL_NEAREST);
-  };
-  const auto draw = [&](GLsizei first, GLsizei count) {
-    if (count <= 0) return;
-    glDrawElements(
-        GL_TRIANGLES, count, GL_UNSIGNED_INT,
-        reinterpret_cast<const void*>(static_cast<std::size_t>(first) * sizeof(std::uint32_t)));
-  };
-  const auto drawMarkers = [&] {
-    if (!d.options.flat_colour || d.marker_count == 0) return;
-    glDisable(GL_DEPTH_TEST);
-    draw(d.static_count + d.dynamic_count, d.marker_count);
-    glEnable(GL_DEPTH_TEST);
-  };
-  glUseProgram(d.program.get());
-  glBindVertexArray(d.vao.get());
-  glUniformMatrix4fv(d.u_model, d.slot_count, GL_FALSE, glm::value_ptr(d.models[0]));
-  glEnable(GL_DEPTH_TEST);
-
-  // The static layer is used while its pose equals the one it was drawn in; it is redrawn when
-  // the pose has changed and then stayed for a frame (the first frame counts as staying), and
-  // every part is drawn directly while it keeps changing.
+// Whether this frame uses the cached static layer, which it first redraws when needed. The
+// static layer is used while its pose equals the one it was drawn in; it is redrawn when the
+// pose has changed and then stayed for a frame (the first frame counts as staying), and every
+// part is drawn directly while it keeps changing. Sets `rebuilt` when it was redrawn.
+bool BodyRenderer::Impl::useStaticLayer(Impl& d, bool& rebuilt) {
   std::vector<glm::mat4>& static_pose = d.static_pose;
   static_pose.clear();
   for (const std::size_t slot : d.static_slots) static_pose.push_back(d.models[slot]);
-  bool layered = false, rebuilt = false;
+  bool layered = false;
+  rebuilt = false;
   if (d.options.cache_static_layer) {
     if (d.layer_valid && static_pose == d.layer_pose) {
       layered = true;
@@ -676,68 +766,96 @@ void BodyRenderer::render(const synth::AnimationFrame& frame, double mouth_open,
       glDisable(GL_SCISSOR_TEST);
       glBindFramebuffer(GL_FRAMEBUFFER, d.static_fbo.get());
       glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-      draw(0, d.static_count);
+      drawRange(0, d.static_count);
       d.layer_pose = static_pose;
       d.layer_valid = layered = rebuilt = true;
     }
   }
   std::swap(d.previous_static_pose, d.static_pose);
   d.have_previous = true;
+  return layered;
+}
 
-  if (layered) {
-    // Restore the layer (colour and depth) under the mouth's and each arm's rectangle, now and
-    // last frame's, overlapping ones merged; after any other frame, everywhere.
-    std::array<Rect, kMovingLayers.size()> moving{}, regions{};
-    std::size_t n = 0;
-    for (std::size_t g = 0; g < kMovingLayers.size(); ++g) {
-      moving[g] = d.screenBounds({kMovingLayers[g]});
-      regions[n] = unite(moving[g], d.last_moving[g]);
-      if (!regions[n].empty()) ++n;
-    }
-    if (rebuilt || d.last_mode != Impl::Mode::Layered) {
-      regions[0] = full;
-      n = 1;
-    }
-    for (bool merged = true; merged;) {
-      merged = false;
-      for (std::size_t i = 0; i < n && !merged; ++i) {
-        for (std::size_t j = i + 1; j < n && !merged; ++j) {
-          if (!regions[i].intersects(regions[j])) continue;
-          regions[i] = unite(regions[i], regions[j]);
-          regions[j] = regions[--n];
-          merged = true;
-        }
-      }
-    }
-    glDisable(GL_SCISSOR_TEST);
-    for (std::size_t i = 0; i < n; ++i) {
-      blit(d.static_fbo.get(), work, regions[i], GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    }
-    glBindFramebuffer(GL_FRAMEBUFFER, work);
-    draw(d.static_count, d.dynamic_count);
-    drawMarkers();
-    if (work != d.fbo.get()) {
-      for (std::size_t i = 0; i < n; ++i) blit(work, d.fbo.get(), regions[i], GL_COLOR_BUFFER_BIT);
-    }
-    d.last_moving = moving;
-    d.last_mode = Impl::Mode::Layered;
-  } else {
-    // Clear and draw everything inside the body's rectangle, now and last frame's; after a
-    // layered frame, everywhere (the target holds the layer, not the background).
-    const Rect body =
-        d.screenBounds({Layer::Static, Layer::Mouth, Layer::RightArm, Layer::LeftArm});
-    const Rect r = d.last_mode == Impl::Mode::Layered ? full : unite(body, d.last_direct);
-    glBindFramebuffer(GL_FRAMEBUFFER, work);
-    glEnable(GL_SCISSOR_TEST);
-    glScissor(r.x0, r.y0, r.x1 - r.x0, r.y1 - r.y0);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    draw(0, d.static_count + d.dynamic_count);
-    drawMarkers();
-    glDisable(GL_SCISSOR_TEST);
-    if (work != d.fbo.get()) blit(work, d.fbo.get(), r, GL_COLOR_BUFFER_BIT);
-    d.last_direct = body;
-    d.last_mode = Impl::Mode::Direct;
+// The wrist markers, over everything (flat test mode only).
+void BodyRenderer::Impl::drawMarkers(const Impl& d) {
+  if (!d.options.flat_colour || d.marker_count == 0) return;
+  glDisable(GL_DEPTH_TEST);
+  drawRange(d.static_count + d.dynamic_count, d.marker_count);
+  glEnable(GL_DEPTH_TEST);
+}
+
+// A layered frame into `work`, resolved into d.fbo: restores the layer (colour and depth) under
+// the mouth's and each arm's rectangle, now and last frame's, overlapping ones merged (after a
+// rebuilt layer or any other kind of frame: everywhere), and draws the moving parts over it.
+void BodyRenderer::Impl::drawLayered(Impl& d, GLuint work, bool rebuilt) {
+  const Rect full{0, 0, d.options.width, d.options.height};
+  std::array<Rect, kMovingLayers.size()> moving{}, regions{};
+  std::size_t n = 0;
+  for (std::size_t g = 0; g < kMovingLayers.size(); ++g) {
+    moving[g] = d.screenBounds({kMovingLayers[g]});
+    regions[n] = unite(moving[g], d.last_moving[g]);
+    if (!regions[n].empty()) ++n;
   }
+  if (rebuilt || d.last_mode != Mode::Layered) {
+    regions[0] = full;
+    n = 1;
+  }
+  n = mergeOverlapping(regions, n);
+  glDisable(GL_SCISSOR_TEST);
+  for (std::size_t i = 0; i < n; ++i) {
+    blitRect(d.static_fbo.get(), work, regions[i], GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, work);
+  drawRange(d.static_count, d.dynamic_count);
+  drawMarkers(d);
+  if (work != d.fbo.get()) {
+    for (std::size_t i = 0; i < n; ++i)
+      blitRect(work, d.fbo.get(), regions[i], GL_COLOR_BUFFER_BIT);
+  }
+  d.last_moving = moving;
+  d.last_mode = Mode::Layered;
+}
+
+// A direct frame into `work`, resolved into d.fbo: clears and draws everything inside the body's
+// rectangle, now and last frame's; after a layered frame, everywhere (the target holds the
+// layer, not the background).
+void BodyRenderer::Impl::drawDirect(Impl& d, GLuint work) {
+  const Rect full{0, 0, d.options.width, d.options.height};
+  const Rect body = d.screenBounds({Layer::Static, Layer::Mouth, Layer::RightArm, Layer::LeftArm});
+  const Rect r = d.last_mode == Mode::Layered ? full : unite(body, d.last_direct);
+  glBindFramebuffer(GL_FRAMEBUFFER, work);
+  glEnable(GL_SCISSOR_TEST);
+  glScissor(r.x0, r.y0, r.x1 - r.x0, r.y1 - r.y0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  drawRange(0, d.static_count + d.dynamic_count);
+  drawMarkers(d);
+  glDisable(GL_SCISSOR_TEST);
+  if (work != d.fbo.get()) blitRect(work, d.fbo.get(), r, GL_COLOR_BUFFER_BIT);
+  d.last_direct = body;
+  d.last_mode = Mode::Direct;
+}
+
+void BodyRenderer::render(const synth::AnimationFrame& frame, double mouth_open, Image& out) {
+  Impl& d = *impl_;
+  validateFrame(frame, mouth_open, d.skeleton.joints.size());
+  d.context->makeCurrent();
+  Impl::poseSlots(d, frame, mouth_open);
+
+  // Only screen rectangles that contain what moved are cleared or restored, drawn and resolved
+  // (on llvmpipe every multisample pixel cleared, drawn or resolved costs).
+  const int w = d.options.width, h = d.options.height;
+  const GLuint work = d.samples > 1 ? d.ms_fbo.get() : d.fbo.get();
+  glUseProgram(d.program.get());
+  glBindVertexArray(d.vao.get());
+  glUniformMatrix4fv(d.u_model, d.slot_count, GL_FALSE, glm::value_ptr(d.models[0]));
+  glEnable(GL_DEPTH_TEST);
+  bool rebuilt = false;
+  if (Impl::useStaticLayer(d, rebuilt)) {
+    Impl::drawLayered(d, work, rebuilt);
+  } else {
+    Impl::drawDirect(d, work);
+  }
+  // Readback straight into the caller's image.
   glBindFramebuffer(GL_READ_FRAMEBUFFER, d.fbo.get());
   glReadBuffer(GL_COLOR_ATTACHMENT0);
   out.width = w;

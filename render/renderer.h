@@ -24,6 +24,7 @@
 #include <string>
 
 #include "render/image.h"
+#include "render/limits.h"
 #include "render/mesh.h"
 #include "synth/animation.h"
 #include "synth/skeleton.h"
@@ -36,10 +37,9 @@ inline constexpr double kFrameTop = 2.00;        // m
 inline constexpr double kCameraHeight = 0.5 * (kFrameBottom + kFrameTop);  // m, = box centre
 inline constexpr double kCameraDistance = 3.2;               // m, from the plane z = 0
 inline constexpr double kNearPlane = 0.5, kFarPlane = 10.0;  // m, from the camera
-inline constexpr int kMaxImageSize = 8192;                   // px, per side
 
 struct RenderOptions {
-  int width = 640, height = 480;  // px; even (yuv420 video), 2 .. kMaxImageSize
+  int width = 640, height = 480;  // px; even (yuv420 video), kMinImageSize .. kMaxImageSize
   int samples = 4;                // multisample count; 0 or 1 = no multisampling
   // Test mode: no lighting; every material one exact colour (flatColour), the background
   // kFlatBackground, and a marker sphere of its own colour at each wrist joint drawn over

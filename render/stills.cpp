@@ -25,7 +25,7 @@ void writeContactSheet(const synth::Animation& anim, const RenderOptions& render
     }
   }
   if (ends.empty() || anim.frames.empty())
-    throw RenderError("contact sheet: the animation has no stroke end to show");
+    throw RenderError("contact sheet", "the animation has no stroke end to show");
   std::sort(ends.begin(), ends.end(), [](const End& a, const End& b) { return a.t < b.t; });
 
   const std::unique_ptr<FrameRenderer> renderer = makeBodyFrameRenderer(anim, render);

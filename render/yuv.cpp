@@ -13,8 +13,9 @@ void rgbaToYuv420(const Image& src, const Yuv420Planes& dst) {
   const int w = src.width, h = src.height;
   if (w <= 0 || h <= 0 || w % 2 != 0 || h % 2 != 0 ||
       src.rgba.size() != static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4) {
-    throw RenderError("cannot convert a " + std::to_string(w) + "x" + std::to_string(h) +
-                      " image to YUV 4:2:0: the size must be even and match its pixels");
+    throw RenderError("YUV 4:2:0 conversion",
+                      "cannot convert a " + std::to_string(w) + "x" + std::to_string(h) +
+                          " image to YUV 4:2:0: the size must be even and match its pixels");
   }
   // Fixed point, 8 fractional bits; + 128 (or + 512 for a sum of four) rounds to nearest, and
   // >> of a negative int is a floor in C++20, so the rounding is the same on both sides of 0.

@@ -172,13 +172,18 @@ TEST(ClipTest, ARendererErrorStopsBothThreadsAndLeavesNothing) {
 TEST(ClipTest, BadInputFailsWithAClearMessageAndLeavesNothing) {
   TempDir dir;
   const std::string path = dir.file("clip.mp4");
+  // `subject`, when given: what RenderError::subject() must name.
   auto expectFailure = [&](const synth::Animation& anim, const ClipOptions& o,
-                           const std::string& out, const std::string& words) {
+                           const std::string& out, const std::string& words,
+                           const std::string& subject = "") {
     try {
       renderClip(anim, o, out);
       ADD_FAILURE() << "accepted: " << words;
     } catch (const RenderError& e) {
       EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+      if (!subject.empty()) {
+        EXPECT_EQ(e.subject(), subject) << e.what();
+      }
     }
     EXPECT_TRUE(dir.entries().empty()) << words;
   };
@@ -197,17 +202,17 @@ TEST(ClipTest, BadInputFailsWithAClearMessageAndLeavesNothing) {
   expectFailure(good, o, path, "fps");
   o = solidOptions(good);
   o.encode.width = 161;
-  expectFailure(good, o, path, "width");
+  expectFailure(good, o, path, "width", "encode option width");
   o = solidOptions(good);
   o.encode.crf = 60;
-  expectFailure(good, o, path, "crf");
+  expectFailure(good, o, path, "crf", "encode option crf");
   expectFailure(good, solidOptions(good), "/nonexistent/x.mp4", "/nonexistent/x.mp4");
   o = solidOptions(good);
   o.raw_path = "/nonexistent/x.rgba";
   expectFailure(good, o, path, "/nonexistent/x.rgba");
   o = solidOptions(good);
   o.still_path = dir.file("missing/still.png");
-  expectFailure(good, o, path, "missing");
+  expectFailure(good, o, path, "missing", o.still_path);
 }
 
 // --- mouth ----------------------------------------------------------------------------------

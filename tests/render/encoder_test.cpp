@@ -132,6 +132,7 @@ TEST(EncoderTest, ValidateNamesTheBadField) {
       ADD_FAILURE() << c.field << " accepted";
     } catch (const RenderError& e) {
       EXPECT_NE(std::string(e.what()).find(c.field), std::string::npos) << e.what();
+      EXPECT_EQ(e.subject(), "encode option " + c.field) << e.what();
     }
   }
   for (const std::string& p : x264Presets()) {

@@ -128,6 +128,17 @@ AnimationFrame armsSpreadFrame(const synth::Skeleton& skel) {
   return f;
 }
 
+// The subject() of the RenderError that f() throws; "(no RenderError)" when it throws none.
+template <typename F>
+std::string subjectOf(F f) {
+  try {
+    f();
+  } catch (const RenderError& e) {
+    return e.subject();
+  }
+  return "(no RenderError)";
+}
+
 RenderOptions flatOptions(int w = 640, int h = 480) {
   RenderOptions o;
   o.width = w;
@@ -536,22 +547,23 @@ TEST_F(RendererTest, InvalidInputsThrowRenderError) {
                                                              {-640, 480},
                                                              {8194, 480},
                                                              {640, 8194}}) {
-    EXPECT_THROW(BodyRenderer(skel, flatOptions(w, h)), RenderError) << w << "x" << h;
+    EXPECT_EQ(subjectOf([&] { BodyRenderer r(skel, flatOptions(w, h)); }), "render option size")
+        << w << "x" << h;
   }
   RenderOptions bad_samples = flatOptions(64, 64);
   bad_samples.samples = -1;
-  EXPECT_THROW(BodyRenderer(skel, bad_samples), RenderError);
-  bad_samples.samples = 1 << 12;
-  EXPECT_THROW(BodyRenderer(skel, bad_samples), RenderError);
+  EXPECT_EQ(subjectOf([&] { BodyRenderer r(skel, bad_samples); }), "render option samples");
+  bad_samples.samples = 1 << 12;  // above any GL_MAX_SAMPLES
+  EXPECT_EQ(subjectOf([&] { BodyRenderer r(skel, bad_samples); }), "render option samples");
 
   const AnimationFrame& f = animation("neutral").frames.at(0);
   Image img;
-  EXPECT_THROW(flat_->render(f, 1.5, img), RenderError);
+  EXPECT_EQ(subjectOf([&] { flat_->render(f, 1.5, img); }), "mouth opening");
   EXPECT_THROW(flat_->render(f, -0.1, img), RenderError);
   EXPECT_THROW(flat_->render(f, std::numeric_limits<double>::quiet_NaN(), img), RenderError);
   AnimationFrame short_frame = f;
   short_frame.euler.pop_back();
-  EXPECT_THROW(flat_->render(short_frame, 0.0, img), RenderError);
+  EXPECT_EQ(subjectOf([&] { flat_->render(short_frame, 0.0, img); }), "animation frame");
   AnimationFrame nan_frame = f;
   nan_frame.euler[3].x = std::numeric_limits<double>::infinity();
   EXPECT_THROW(flat_->render(nan_frame, 0.0, img), RenderError);
