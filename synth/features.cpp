@@ -1,6 +1,7 @@
 #include "synth/features.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <glm/geometric.hpp>
 
@@ -20,13 +21,16 @@ glm::dvec3 wristAt(const Animation& anim, int s, double t) {
   return anim.frames[i].wrist[s] * (1 - u) + anim.frames[j].wrist[s] * u;
 }
 
-}  // namespace
+// Overshoot is looked for during at most this much of the post-stroke hold (s), along the
+// stroke's final direction over its last kApproachTime (s).
+constexpr double kOvershootWindow = 0.3;
+constexpr double kApproachTime = 0.08;
 
-MotionFeatures computeFeatures(const Animation& anim) {
-  MotionFeatures f;
+// Counts (gestures, strokes, retractions) and the mean stroke duration: each gesture's mean
+// stroke duration, averaged over gestures (so that a gesture repeating its stroke weighs as one
+// gesture).
+void countGestures(const Animation& anim, MotionFeatures& f) {
   f.gesture_count = static_cast<int>(anim.gestures.size());
-  // Mean stroke duration: each gesture's mean stroke duration, averaged over gestures (so that
-  // a gesture repeating its stroke weighs as one gesture).
   double stroke_time = 0;
   int gestures_timed = 0;
   for (const AnimatedGesture& g : anim.gestures) {
@@ -44,11 +48,13 @@ MotionFeatures computeFeatures(const Animation& anim) {
     ++gestures_timed;
   }
   f.mean_stroke_duration = gestures_timed ? stroke_time / gestures_timed : 0.0;
-  if (anim.frames.empty()) return f;
+}
 
-  // Gesturing frames of a hand: from a gesture's preparation to the end of its post-stroke hold.
+// Per hand and frame: whether the hand is gesturing, from a gesture's preparation to the end of
+// its post-stroke hold.
+std::array<std::vector<char>, 2> gesturingFrames(const Animation& anim) {
   const int n = static_cast<int>(anim.frames.size());
-  std::vector<char> active[2] = {std::vector<char>(n, 0), std::vector<char>(n, 0)};
+  std::array<std::vector<char>, 2> active = {std::vector<char>(n, 0), std::vector<char>(n, 0)};
   for (const AnimatedGesture& g : anim.gestures) {
     if (g.phases.empty()) continue;
     double begin = g.phases.front().start, end = begin;
@@ -61,6 +67,14 @@ MotionFeatures computeFeatures(const Animation& anim) {
         active[s][k] = 1;
     }
   }
+  return active;
+}
+
+// Posture means over the gesturing frames of both hands: wrist distance from the solar plexus,
+// lateral elbow offset (outwards positive), hand closure.
+void postureMeans(const Animation& anim, const std::array<std::vector<char>, 2>& active,
+                  MotionFeatures& f) {
+  const int n = static_cast<int>(anim.frames.size());
   double dist = 0, elbow = 0, closure = 0;
   int samples = 0;
   for (int k = 0; k < n; ++k) {
@@ -79,8 +93,11 @@ MotionFeatures computeFeatures(const Animation& anim) {
     f.elbow_lateral_offset = elbow / samples;
     f.mean_hand_closure = closure / samples;
   }
+}
 
-  // Finite differences at the frame rate.
+// Peak wrist speed and mean jerk magnitude, by finite differences at the frame rate.
+void speedAndJerk(const Animation& anim, MotionFeatures& f) {
+  const int n = static_cast<int>(anim.frames.size());
   const double dt = 1.0 / anim.fps;
   double jerk_sum = 0;
   int jerk_n = 0;
@@ -97,11 +114,15 @@ MotionFeatures computeFeatures(const Animation& anim) {
     }
   }
   f.mean_jerk = jerk_n ? jerk_sum / jerk_n : 0.0;
+}
 
-  // Stroke acceleration (§5.3 Power: "acceleration and deceleration magnitudes"): the rate of
-  // change of the wrist's speed, |d|v|/dt|, from frame-to-frame speeds, at every frame inside a
-  // stroke phase; its peak per stroke, averaged over strokes. Changes of direction (the path's
-  // curvature) are left out: they belong to the gesture's shape, not its power.
+// Stroke acceleration (§5.3 Power: "acceleration and deceleration magnitudes"), m/s^2: the rate
+// of change of the wrist's speed, |d|v|/dt|, from frame-to-frame speeds, at every frame inside a
+// stroke phase; its peak per stroke, averaged over strokes. Changes of direction (the path's
+// curvature) are left out: they belong to the gesture's shape, not its power.
+double strokeAcceleration(const Animation& anim) {
+  const int n = static_cast<int>(anim.frames.size());
+  const double dt = 1.0 / anim.fps;
   double acc_sum = 0;
   int acc_n = 0;
   for (const AnimatedGesture& g : anim.gestures) {
@@ -123,11 +144,15 @@ MotionFeatures computeFeatures(const Animation& anim) {
       ++acc_n;
     }
   }
-  f.peak_acceleration = acc_n ? acc_sum / acc_n : 0.0;
+  return acc_n ? acc_sum / acc_n : 0.0;
+}
 
-  // Overshoot: how far the wrist travels on past the stroke-end position, along the stroke's
-  // final direction, during the post-stroke hold that follows (at most its first 0.3 s). A stroke
-  // end that flows straight into another movement has no hold to overshoot into and is skipped.
+// Overshoot, metres: how far the wrist travels on past the stroke-end position, along the
+// stroke's final direction, during the post-stroke hold that follows (at most its first
+// kOvershootWindow). A stroke end that flows straight into another movement has no hold to
+// overshoot into and is skipped. Averaged over the (stroke, hand) pairs measured.
+double overshoot(const Animation& anim) {
+  const double dt = 1.0 / anim.fps;
   double over = 0;
   int over_n = 0;
   for (const AnimatedGesture& g : anim.gestures) {
@@ -136,12 +161,12 @@ MotionFeatures computeFeatures(const Animation& anim) {
       const PhaseSpan& hold = g.phases[i + 1];
       if (stroke.type != FrameType::Stroke || hold.type != FrameType::PostStrokeHold) continue;
       const double te = stroke.end;
-      const double until = std::min({te + 0.3, hold.end, anim.duration});
+      const double until = std::min({te + kOvershootWindow, hold.end, anim.duration});
       if (until <= te + 1e-9) continue;
       for (int s = 0; s < 2; ++s) {
         if (!usesHand(g.hands, s)) continue;
         const glm::dvec3 pe = wristAt(anim, s, te);
-        const glm::dvec3 approach = pe - wristAt(anim, s, te - 0.08);
+        const glm::dvec3 approach = pe - wristAt(anim, s, te - kApproachTime);
         if (glm::length(approach) < 1e-6) continue;
         const glm::dvec3 dir = glm::normalize(approach);
         double worst = 0;
@@ -152,7 +177,19 @@ MotionFeatures computeFeatures(const Animation& anim) {
       }
     }
   }
-  f.overshoot = over_n ? over / over_n : 0.0;
+  return over_n ? over / over_n : 0.0;
+}
+
+}  // namespace
+
+MotionFeatures computeFeatures(const Animation& anim) {
+  MotionFeatures f;
+  countGestures(anim, f);
+  if (anim.frames.empty()) return f;
+  postureMeans(anim, gesturingFrames(anim), f);
+  speedAndJerk(anim, f);
+  f.peak_acceleration = strokeAcceleration(anim);
+  f.overshoot = overshoot(anim);
   return f;
 }
 
