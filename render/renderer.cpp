@@ -163,17 +163,13 @@ GlName makeProgram() {
   return {glCreateProgram(), [](GLuint n) { glDeleteProgram(n); }};
 }
 
+// Throws RenderError (subject "OpenGL") naming `where` when GL has recorded an error.
 void checkGl(const char* where) {
   const GLenum err = glGetError();
   if (err != GL_NO_ERROR) {
-    throw RenderError(
-        "OpenGL", std::string("error 0x") +
-                      [](GLenum e) {
-                        char buf[16];
-                        std::snprintf(buf, sizeof buf, "%04x", static_cast<unsigned>(e));
-                        return std::string(buf);
-                      }(err) +
-                      " in " + where);
+    char code[16];
+    std::snprintf(code, sizeof code, "%04x", static_cast<unsigned>(err));
+    throw RenderError("OpenGL", std::string("error 0x") + code + " in " + where);
   }
 }
 
