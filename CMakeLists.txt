@@ -21,9 +21,28 @@ if(GESTURELAB_SANITIZE)
   target_link_options(gesturelab_options INTERFACE -fsanitize=address,undefined)
 endif()
 
-# Where the built-in data (lexicon, presets, agents, utterances) lives; overridable at run time
-# with $GESTURELAB_DATA.
-set(GESTURELAB_SOURCE_DATA "${CMAKE_CURRENT_SOURCE_DIR}")
+# The built-in data (synth/data_dir.h has the layout): the installed directory's entries and
+# the source files or folders they come from. An install puts them in PREFIX/share/gesturelab,
+# next to PREFIX/bin/gesturelab; the build tree stages the same layout in BUILD/share/gesturelab
+# (symbolic links into the source tree, so they follow every edit) next to BUILD/gesturelab.
+# The executable looks for either relative to itself (cli/data_lookup.h).
+set(GESTURELAB_DATA_DESTINATION share/gesturelab)
+set(GESTURELAB_DATA_ENTRIES lexicon presets.xml agents utterances)
+set(GESTURELAB_DATA_SOURCES synth/data/lexicon synth/data/presets.xml stimuli/data/agents
+    stimuli/data/utterances)
+set(GESTURELAB_STAGED_DATA "${PROJECT_BINARY_DIR}/${GESTURELAB_DATA_DESTINATION}")
+file(MAKE_DIRECTORY "${GESTURELAB_STAGED_DATA}")
+foreach(entry source IN ZIP_LISTS GESTURELAB_DATA_ENTRIES GESTURELAB_DATA_SOURCES)
+  file(CREATE_LINK "${PROJECT_SOURCE_DIR}/${source}" "${GESTURELAB_STAGED_DATA}/${entry}"
+       SYMBOLIC)
+  if(IS_DIRECTORY "${PROJECT_SOURCE_DIR}/${source}")
+    install(DIRECTORY "${source}/" DESTINATION "${GESTURELAB_DATA_DESTINATION}/${entry}")
+  else()
+    install(FILES "${source}" DESTINATION "${GESTURELAB_DATA_DESTINATION}")
+  endif()
+endforeach()
+install(FILES README.md DESTINATION share/doc/gesturelab)
+install(DIRECTORY docs/ DESTINATION share/doc/gesturelab FILES_MATCHING PATTERN "*.md")
 
 find_package(glm REQUIRED)
 find_package(pugixml REQUIRED)

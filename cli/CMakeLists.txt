@@ -1,6 +1,14 @@
 # The one `gesturelab` executable: wires the modules together, nothing else.
-add_executable(gesturelab main.cpp expressivity_options.cpp)
-target_link_libraries(gesturelab PRIVATE gesturelab::synth gesturelab::render CLI11::CLI11
-                      gesturelab::options)
-# The executable is build/gesturelab (the documented command line).
+# gesturelab_cli: the command line's pieces that the tests link too (data lookup, options).
+add_library(gesturelab_cli STATIC data_lookup.cpp expressivity_options.cpp)
+add_library(gesturelab::cli ALIAS gesturelab_cli)
+target_link_libraries(gesturelab_cli PUBLIC gesturelab::synth CLI11::CLI11 gesturelab::options)
+
+add_executable(gesturelab main.cpp)
+target_link_libraries(gesturelab PRIVATE gesturelab::cli gesturelab::synth gesturelab::render
+                      CLI11::CLI11 gesturelab::options)
+target_compile_definitions(gesturelab PRIVATE GESTURELAB_VERSION="${PROJECT_VERSION}")
+# The executable is build/gesturelab (the documented command line); it finds its data in
+# build/share/gesturelab, staged by the top-level CMakeLists.txt (cli/data_lookup.h).
 set_target_properties(gesturelab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+install(TARGETS gesturelab RUNTIME DESTINATION bin)

@@ -1,7 +1,5 @@
 #include "cli/expressivity_options.h"
 
-#include "synth/data_paths.h"
-
 namespace gesturelab::cli {
 
 void ExpressivityOptions::add(CLI::App& app) {
@@ -21,14 +19,14 @@ void ExpressivityOptions::add(CLI::App& app) {
       ->group("Expressivity");
 }
 
-synth::AgentProfile ExpressivityOptions::loadAgent() const {
-  return synth::loadAgentProfile(agent_file.empty() ? synth::defaultAgentFile() : agent_file);
+synth::AgentProfile ExpressivityOptions::loadAgent(const synth::DataDir& data) const {
+  return synth::loadAgentProfile(agent_file.empty() ? data.agentFile() : agent_file);
 }
 
-synth::Expressivity ExpressivityOptions::resolve(const synth::AgentProfile& agent) const {
+synth::Expressivity ExpressivityOptions::resolve(const synth::AgentProfile& agent,
+                                                 const synth::DataDir& data) const {
   synth::Expressivity e = agent.defaults;
-  if (!preset.empty())
-    e = synth::applyPreset(e, synth::loadPresets(synth::defaultPresetFile()), preset);
+  if (!preset.empty()) e = synth::applyPreset(e, synth::loadPresets(data.presetFile()), preset);
   for (size_t i = 0; i < values.size(); ++i)
     if (values[i]) e[synth::Expressivity::kNames[i]] = *values[i];
   e.validate("expressivity options");

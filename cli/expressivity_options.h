@@ -9,6 +9,7 @@
 #include <string>
 
 #include "synth/agent.h"
+#include "synth/data_dir.h"
 #include "synth/expressivity.h"
 
 namespace gesturelab::cli {
@@ -19,10 +20,11 @@ struct ExpressivityOptions {
   std::string agent_file;
 
   void add(CLI::App& app);
-  // Loads the agent profile (default: the shipped one) and resolves the final expressivity.
-  // Throws synth::SynthError for a bad profile, preset or out-of-range value.
-  synth::AgentProfile loadAgent() const;
-  synth::Expressivity resolve(const synth::AgentProfile& agent) const;
+  // Loads the agent profile (default: data's agents/default.xml) and resolves the final
+  // expressivity (presets from data's presets.xml). Throws synth::SynthError for a bad profile,
+  // preset or out-of-range value.
+  synth::AgentProfile loadAgent(const synth::DataDir& data) const;
+  synth::Expressivity resolve(const synth::AgentProfile& agent, const synth::DataDir& data) const;
 };
 
 }  // namespace gesturelab::cli

@@ -1,6 +1,7 @@
 // `gesturelab`: the one executable. Wires the modules together, nothing else (docs/design.md).
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -8,13 +9,14 @@
 #include <utility>
 #include <vector>
 
+#include "cli/data_lookup.h"
 #include "cli/expressivity_options.h"
 #include "render/clip.h"
 #include "render/composite.h"
 #include "render/encoder.h"
 #include "render/error.h"
 #include "render/stills.h"
-#include "synth/data_paths.h"
+#include "synth/data_dir.h"
 #include "synth/error.h"
 #include "synth/export.h"
 #include "synth/features.h"
@@ -54,10 +56,10 @@ void checkOutputPath(const std::string& path, const std::vector<std::string>& al
 
 synth::Animation runSynthesis(const std::string& utterance, const cli::ExpressivityOptions& eo,
                               const synth::AgentProfile& agent, const std::string& lexicon_dir,
-                              int fps, std::uint64_t seed, bool audio) {
-  const synth::Expressivity expr = eo.resolve(agent);
+                              const synth::DataDir& data, int fps, std::uint64_t seed, bool audio) {
+  const synth::Expressivity expr = eo.resolve(agent, data);
   const synth::Lexicon lexicon =
-      synth::Lexicon::load(lexicon_dir.empty() ? synth::defaultLexiconDir() : lexicon_dir);
+      synth::Lexicon::load(lexicon_dir.empty() ? data.lexiconDir() : lexicon_dir);
   synth::SynthesisOptions so;
   so.fps = fps;
   so.seed = seed;
@@ -65,9 +67,9 @@ synth::Animation runSynthesis(const std::string& utterance, const cli::Expressiv
 }
 
 synth::Animation runSynthesis(const std::string& utterance, const cli::ExpressivityOptions& eo,
-                              const std::string& lexicon_dir, int fps, std::uint64_t seed,
-                              bool audio) {
-  return runSynthesis(utterance, eo, eo.loadAgent(), lexicon_dir, fps, seed, audio);
+                              const std::string& lexicon_dir, const synth::DataDir& data, int fps,
+                              std::uint64_t seed, bool audio) {
+  return runSynthesis(utterance, eo, eo.loadAgent(data), lexicon_dir, data, fps, seed, audio);
 }
 
 void printFeatures(const std::vector<std::pair<std::string, const synth::Animation*>>& anims,
@@ -135,7 +137,7 @@ std::pair<int, int> parseSize(const std::string& s) {
   return {w, h};
 }
 
-int runRender(const RenderCommand& rc) {
+int runRender(const RenderCommand& rc, const synth::DataDir& data) {
   render::ClipOptions options;
   std::tie(options.encode.width, options.encode.height) = parseSize(rc.size);
   options.encode.fps = rc.fps;
@@ -152,10 +154,12 @@ int runRender(const RenderCommand& rc) {
   if (!rc.still.empty()) checkOutputPath(rc.still, {".png"});
   if (!rc.contact_sheet.empty()) checkOutputPath(rc.contact_sheet, {".png"});
   // The renderer is set up (on a thread of its own) while flite and the planners run.
-  const synth::AgentProfile agent = rc.expr.loadAgent();
+  const synth::AgentProfile agent = rc.expr.loadAgent(data);
   const synth::Animation anim = renderClip(
       synth::Skeleton::build(agent.body),
-      [&] { return runSynthesis(rc.utterance, rc.expr, agent, rc.lexicon, rc.fps, rc.seed, true); },
+      [&] {
+        return runSynthesis(rc.utterance, rc.expr, agent, rc.lexicon, data, rc.fps, rc.seed, true);
+      },
       options, rc.out);
   if (!rc.contact_sheet.empty()) {
     render::RenderOptions ro = options.render;
@@ -166,14 +170,14 @@ int runRender(const RenderCommand& rc) {
   return 0;
 }
 
-int demo(const std::string& out_dir) {
+int demo(const std::string& out_dir, const synth::DataDir& data) {
   fs::create_directories(out_dir);
-  const std::string utterance = synth::builtinUtterance("gurley_brown");
+  const std::string utterance = data.utterance("gurley_brown");
   std::printf("GestureLab demo: %s\n\n", utterance.c_str());
   cli::ExpressivityOptions neutral, abrupt;
   abrupt.preset = "abrupt";
-  const synth::Animation a_neutral = runSynthesis(utterance, neutral, "", 25, 1, true);
-  const synth::Animation a_abrupt = runSynthesis(utterance, abrupt, "", 25, 1, true);
+  const synth::Animation a_neutral = runSynthesis(utterance, neutral, "", data, 25, 1, true);
+  const synth::Animation a_abrupt = runSynthesis(utterance, abrupt, "", data, 25, 1, true);
   std::printf("speech (flite):");
   for (size_t i = 0; i < a_neutral.speech.words.size(); ++i) {
     const auto& w = a_neutral.speech.words[i];
@@ -213,6 +217,39 @@ int demo(const std::string& out_dir) {
   return 0;
 }
 
+// The data directory as --data, $GESTURELAB_DATA and the executable's location resolve it
+// (cli/data_lookup.h). data_flag: the --data option (given when its count is not 0);
+// data_option: its value.
+cli::FoundData findData(const CLI::Option& data_flag, const std::string& data_option) {
+  cli::DataLookup lookup;
+  if (data_flag.count() > 0) lookup.option = data_option;
+  if (const char* env = std::getenv("GESTURELAB_DATA"); env != nullptr)
+    lookup.environment = std::string(env);
+  lookup.executable = cli::currentExecutable();
+  return cli::findDataDir(lookup);
+}
+
+// `gesturelab --version`: "gesturelab VERSION", then one line per runtime component
+// ("data: DIR (from SOURCE)"). Exits 1 when the data directory cannot be found.
+int printVersion(const CLI::Option& data_flag, const std::string& data_option) {
+  std::printf("gesturelab %s\n", GESTURELAB_VERSION);
+  try {
+    const cli::FoundData found = findData(data_flag, data_option);
+    std::printf("data: %s (from %.*s)\n", found.dir.root().c_str(),
+                static_cast<int>(cli::describe(found.source).size()),
+                cli::describe(found.source).data());
+  } catch (const synth::SynthError& e) {
+    std::fflush(stdout);
+    std::fprintf(stderr, "gesturelab: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
+
+// Thrown by the --version flag's callback, which CLI11 runs before it checks that a subcommand
+// was given.
+struct VersionRequested {};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -221,6 +258,17 @@ int main(int argc, char** argv) {
       "perceptual studies"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "help for every subcommand");
+  // Global options, accepted before or after the subcommand (they fall through to the app).
+  app.fallthrough();
+  std::string data_option;
+  const CLI::Option* data_flag = app.add_option("--data", data_option,
+                                                "data directory (lexicon/, presets.xml, agents/, "
+                                                "utterances/); default: $GESTURELAB_DATA, "
+                                                "else next to the executable")
+                                     ->type_name("DIR");
+  app.add_flag_callback(
+      "--version", [] { throw VersionRequested{}; },
+      "print the version and the data directory in use, then exit");
 
   SynthCommand sc;
   CLI::App* synth_cmd = app.add_subcommand("synth", "synthesize an APML utterance to an animation");
@@ -269,13 +317,23 @@ int main(int argc, char** argv) {
   CLI::App* demo_cmd = app.add_subcommand("demo", "the main job on built-in data");
   demo_cmd->add_option("--out", demo_out, "output directory")->capture_default_str();
 
-  CLI11_PARSE(app, argc, argv);
+  for (CLI::App* sub : app.get_subcommands({}))
+    sub->footer(
+        "Global options, before or after the subcommand: --data DIR (see gesturelab --help).");
+  try {
+    app.parse(argc, argv);
+  } catch (const VersionRequested&) {
+    return printVersion(*data_flag, data_option);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
   try {
     if (*synth_cmd) {
       for (const std::string& o : sc.outputs) checkOutputPath(o, {".json", ".bvh", ".bap"});
       if (!sc.wav.empty()) checkOutputPath(sc.wav, {".wav"});
+      const synth::DataDir data = findData(*data_flag, data_option).dir;
       const synth::Animation a =
-          runSynthesis(sc.utterance, sc.expr, sc.lexicon, sc.fps, sc.seed, !sc.wav.empty());
+          runSynthesis(sc.utterance, sc.expr, sc.lexicon, data, sc.fps, sc.seed, !sc.wav.empty());
       for (const std::string& o : sc.outputs) synth::writeAnimation(a, o);
       if (!sc.wav.empty()) synth::writeWav(a.speech, sc.wav);
       return 0;
@@ -286,7 +344,8 @@ int main(int argc, char** argv) {
       if (ext == ".json") {
         a = synth::readAnimationJson(fc.utterance);
       } else {
-        a = runSynthesis(fc.utterance, fc.expr, fc.lexicon, 25, 1, false);
+        const synth::DataDir data = findData(*data_flag, data_option).dir;
+        a = runSynthesis(fc.utterance, fc.expr, fc.lexicon, data, 25, 1, false);
       }
       if (csv) {
         printFeatures({{"value", &a}}, true);
@@ -295,8 +354,8 @@ int main(int argc, char** argv) {
       }
       return 0;
     }
-    if (*render_cmd) return runRender(rc);
-    if (*demo_cmd) return demo(demo_out);
+    if (*render_cmd) return runRender(rc, findData(*data_flag, data_option).dir);
+    if (*demo_cmd) return demo(demo_out, findData(*data_flag, data_option).dir);
   } catch (const synth::SynthError& e) {
     std::fprintf(stderr, "gesturelab: error: %s\n", e.what());
     return 1;

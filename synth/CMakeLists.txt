@@ -7,7 +7,7 @@ find_path(FLITE_INCLUDE_DIR flite/flite.h REQUIRED)
 
 add_library(gesturelab_synth
   error.cpp
-  data_paths.cpp
+  data_dir.cpp
   xml_reader.cpp
   expressivity.cpp
   agent.cpp
@@ -32,8 +32,6 @@ add_library(gesturelab_synth
 add_library(gesturelab::synth ALIAS gesturelab_synth)
 target_include_directories(gesturelab_synth PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(gesturelab_synth SYSTEM PRIVATE ${FLITE_INCLUDE_DIR})
-target_compile_definitions(gesturelab_synth PRIVATE
-  GESTURELAB_SOURCE_DATA="${GESTURELAB_SOURCE_DATA}")
 target_link_libraries(gesturelab_synth
   PUBLIC glm::glm nlohmann_json::nlohmann_json gesturelab::options
   PRIVATE pugixml::pugixml ${FLITE_VOICE_LIB} ${FLITE_CMULEX_LIB} ${FLITE_USENGLISH_LIB} ${FLITE_LIB} m)

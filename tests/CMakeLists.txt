@@ -1,6 +1,13 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The tests read the built-in data from the build tree's staged data directory (the installed
+# layout) and the documents from the source tree: tests/test_data.h.
+function(gesturelab_test_data target)
+  target_compile_definitions(${target} PRIVATE GESTURELAB_TEST_DATA="${GESTURELAB_STAGED_DATA}"
+                             GESTURELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()
+
 add_executable(synth_tests
   synth/expressivity_test.cpp
   synth/agent_test.cpp
@@ -19,7 +26,7 @@ add_executable(synth_tests
   synth/json_test.cpp
 )
 target_link_libraries(synth_tests PRIVATE gesturelab::synth GTest::gtest_main GTest::gmock gesturelab::options)
-target_compile_definitions(synth_tests PRIVATE GESTURELAB_SOURCE_DATA="${GESTURELAB_SOURCE_DATA}")
+gesturelab_test_data(synth_tests)
 gtest_discover_tests(synth_tests PROPERTIES LABELS synth DISCOVERY_TIMEOUT 60)
 
 add_executable(render_tests
@@ -31,8 +38,14 @@ add_executable(render_tests
   render/yuv_test.cpp
 )
 target_link_libraries(render_tests PRIVATE gesturelab::render GTest::gtest_main gesturelab::options)
-target_compile_definitions(render_tests PRIVATE GESTURELAB_SOURCE_DATA="${GESTURELAB_SOURCE_DATA}")
+gesturelab_test_data(render_tests)
 gtest_discover_tests(render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
+
+# The command line's pieces: the data directory lookup.
+add_executable(cli_tests cli/data_lookup_test.cpp)
+target_link_libraries(cli_tests PRIVATE gesturelab::cli GTest::gtest_main gesturelab::options)
+gesturelab_test_data(cli_tests)
+gtest_discover_tests(cli_tests PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
 
 # Command-line behaviour, exercised through the real executable.
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:gesturelab>
@@ -41,6 +54,10 @@ set_tests_properties(cli PROPERTIES LABELS cli)
 add_test(NAME render_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_cli_test.sh
          $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
 set_tests_properties(render_cli PROPERTIES LABELS "cli;render")
+# `cmake --install` of this build tree, moved elsewhere, finds its data relative to itself.
+add_test(NAME install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/install_test.sh
+         $<TARGET_FILE:gesturelab> ${PROJECT_BINARY_DIR})
+set_tests_properties(install PROPERTIES LABELS cli TIMEOUT 180)
 
 # An outside parser's view of the BVH export: three.js's BVHLoader (installed by ./lab setup).
 add_test(NAME bvh_three COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/outside/bvh_three_test.sh
@@ -56,6 +73,7 @@ if(benchmark_FOUND)
   add_executable(gesturelab_bench bench/synth_bench.cpp bench/render_bench.cpp)
   target_link_libraries(gesturelab_bench PRIVATE gesturelab::synth gesturelab::render
                         benchmark::benchmark gesturelab::options)
+  gesturelab_test_data(gesturelab_bench)
   set_target_properties(gesturelab_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 endif()
 

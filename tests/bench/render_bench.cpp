@@ -19,9 +19,9 @@ extern "C" {
 #include "render/renderer.h"
 #include "render/yuv.h"
 #include "synth/agent.h"
-#include "synth/data_paths.h"
 #include "synth/lexicon.h"
 #include "synth/synthesize.h"
+#include "tests/test_data.h"
 
 using namespace gesturelab;
 
@@ -29,9 +29,9 @@ namespace {
 
 const synth::Animation& gurleyBrown() {
   static const synth::Animation anim = [] {
-    const synth::Lexicon lexicon = synth::Lexicon::load(synth::defaultLexiconDir());
-    const synth::AgentProfile agent = synth::loadAgentProfile(synth::defaultAgentFile());
-    return synth::synthesizeFile(synth::builtinUtterance("gurley_brown"), lexicon, agent,
+    const synth::Lexicon lexicon = synth::Lexicon::load(test_data::dataDir().lexiconDir());
+    const synth::AgentProfile agent = synth::loadAgentProfile(test_data::dataDir().agentFile());
+    return synth::synthesizeFile(test_data::dataDir().utterance("gurley_brown"), lexicon, agent,
                                  agent.defaults, true);
   }();
   return anim;

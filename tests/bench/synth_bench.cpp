@@ -5,19 +5,19 @@
 
 #include "synth/agent.h"
 #include "synth/apml.h"
-#include "synth/data_paths.h"
 #include "synth/lexicon.h"
 #include "synth/speech.h"
 #include "synth/synthesize.h"
+#include "tests/test_data.h"
 
 using namespace gesturelab::synth;
 
 namespace {
 
 struct Fixture {
-  Apml apml = loadApml(builtinUtterance("gurley_brown"));
-  Lexicon lexicon = Lexicon::load(defaultLexiconDir());
-  AgentProfile agent = loadAgentProfile(defaultAgentFile());
+  Apml apml = loadApml(gesturelab::test_data::dataDir().utterance("gurley_brown"));
+  Lexicon lexicon = Lexicon::load(gesturelab::test_data::dataDir().lexiconDir());
+  AgentProfile agent = loadAgentProfile(gesturelab::test_data::dataDir().agentFile());
   SpeechTiming speech = synthesizeSpeech(apml.words, SpeechOptions{false});
 };
 

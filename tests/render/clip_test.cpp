@@ -14,9 +14,9 @@
 #include <thread>
 
 #include "synth/apml.h"
-#include "synth/data_paths.h"
 #include "tests/render/media_support.h"
 #include "tests/synth/test_support.h"
+#include "tests/test_data.h"
 
 namespace gesturelab::render {
 namespace {
@@ -254,7 +254,7 @@ TEST(MouthTest, WithoutSamplesVowelsOpenAndPausesClose) {
 
 const synth::Animation& fig2WithSpeech() {
   static const synth::Animation anim = [] {
-    const synth::Apml apml = synth::loadApml(synth::builtinUtterance("fig2"));
+    const synth::Apml apml = synth::loadApml(test_data::dataDir().utterance("fig2"));
     const synth::SpeechTiming speech = synth::synthesizeSpeech(apml.words);  // audio kept
     return synth::synthesize(apml, speech, synth::testing::builtinLexicon(),
                              synth::testing::defaultAgent(), synth::Expressivity{});

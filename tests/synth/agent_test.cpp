@@ -6,8 +6,8 @@
 
 #include <string>
 
-#include "synth/data_paths.h"
 #include "tests/synth/error_expect.h"
+#include "tests/test_data.h"
 
 namespace gesturelab::synth {
 namespace {
@@ -49,7 +49,7 @@ SynthError parseError(const std::string& text) {
 }
 
 TEST(Agent, ShippedDefaultIsTheHeaderDefaults) {
-  expectSameProfile(loadAgentProfile(defaultAgentFile()), AgentProfile{});
+  expectSameProfile(loadAgentProfile(test_data::dataDir().agentFile()), AgentProfile{});
 }
 
 TEST(Agent, EmptyProfileIsTheDefaults) {
@@ -247,7 +247,7 @@ TEST(Agent, MissingFileNamesThePath) {
 }
 
 TEST(Agent, ShippedProfileIsNamedAndValid) {
-  const AgentProfile p = loadAgentProfile(defaultAgentFile());
+  const AgentProfile p = loadAgentProfile(test_data::dataDir().agentFile());
   EXPECT_EQ(p.name, "default");
   EXPECT_NO_THROW(p.defaults.validate());
 }

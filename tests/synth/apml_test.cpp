@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "synth/data_paths.h"
 #include "synth/xml_reader.h"
 #include "tests/synth/error_expect.h"
+#include "tests/test_data.h"
 
 namespace gesturelab::synth {
 namespace {
@@ -116,7 +116,7 @@ TEST(Apml, Fig2ParsesAsWritten) {
   EXPECT_EQ(apml.boundaries[1].loc.column, 5);
 }
 
-TEST(Apml, ShippedFig2FileIsFig2) { expectFig2(loadApml(builtinUtterance("fig2"))); }
+TEST(Apml, ShippedFig2FileIsFig2) { expectFig2(loadApml(test_data::dataDir().utterance("fig2"))); }
 
 TEST(Apml, ApmlWrapperWithSeveralPerformatives) {
   const Apml apml = parseApml(R"(<?xml version="1.0"?>
@@ -290,18 +290,18 @@ TEST(Apml, MissingFileNamesThePath) {
   const SynthError e = expectSynthError([&] { loadApml(path); }, path);
   EXPECT_THAT(e.what(), HasSubstr(path));
   EXPECT_EQ(e.location().file, path);
-  EXPECT_THROW(loadApml(dataRoot()), SynthError);  // a directory
+  EXPECT_THROW(loadApml(test_data::dataDir().root()), SynthError);  // a directory
 }
 
 TEST(Apml, LoadedFileRecordsItsPath) {
-  const std::string path = builtinUtterance("short_offer");
+  const std::string path = test_data::dataDir().utterance("short_offer");
   const Apml apml = loadApml(path);
   EXPECT_EQ(apml.file, path);
   EXPECT_EQ(apml.tags.front().loc.file, path);
 }
 
 TEST(Apml, GurleyBrownIsTheWholeUtterance) {
-  const Apml apml = loadApml(builtinUtterance("gurley_brown"));
+  const Apml apml = loadApml(test_data::dataDir().utterance("gurley_brown"));
   EXPECT_EQ(apml.text(),
             "Whatever works for you thats for you But please don't tell me what works for me "
             "Would you just please mind your own business and I'll mind my business and let's "
@@ -360,7 +360,7 @@ TEST(Apml, GurleyBrownIsTheWholeUtterance) {
 }
 
 TEST(Apml, ShortOffer) {
-  const Apml apml = loadApml(builtinUtterance("short_offer"));
+  const Apml apml = loadApml(test_data::dataDir().utterance("short_offer"));
   int emphases = 0, deictic_you = 0;
   for (const auto& tag : apml.tags) {
     if (tag.element != "emphasis") continue;

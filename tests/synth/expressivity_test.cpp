@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "synth/data_paths.h"
 #include "tests/synth/error_expect.h"
+#include "tests/test_data.h"
 
 namespace gesturelab::synth {
 namespace {
@@ -111,7 +111,7 @@ TEST(Expressivity, ValidateMessage) {
 
 // --- presets ---------------------------------------------------------------------------------
 
-std::vector<Preset> shipped() { return loadPresets(defaultPresetFile()); }
+std::vector<Preset> shipped() { return loadPresets(test_data::dataDir().presetFile()); }
 
 TEST(Presets, ShippedFileHasTheThreeIntents) {
   const auto presets = shipped();

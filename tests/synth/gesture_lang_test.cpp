@@ -10,8 +10,8 @@
 #include <sstream>
 #include <string>
 
-#include "synth/data_paths.h"
 #include "tests/synth/error_expect.h"
+#include "tests/test_data.h"
 
 namespace gesturelab::synth {
 namespace {
@@ -114,7 +114,7 @@ TEST(GestureLang, Fig3ParsesAsWritten) {
 
 TEST(GestureLang, ShippedDeicticYouIsFig3) {
   GesturePrototype fig = parseGesture(kFig3);
-  GesturePrototype file = loadGesture(defaultLexiconDir() + "/deictic_you.gesture");
+  GesturePrototype file = loadGesture(test_data::dataDir().lexiconDir() + "/deictic_you.gesture");
   ASSERT_EQ(file.frames.size(), fig.frames.size());
   EXPECT_EQ(file.name, fig.name);
   EXPECT_EQ(file.hands, fig.hands);
@@ -133,7 +133,7 @@ TEST(GestureLang, ShippedDeicticYouIsFig3) {
     EXPECT_EQ(a.add_noise, b.add_noise);
     EXPECT_FALSE(file.frames[i].left.has_value());
   }
-  EXPECT_EQ(file.frames[0].loc.file, defaultLexiconDir() + "/deictic_you.gesture");
+  EXPECT_EQ(file.frames[0].loc.file, test_data::dataDir().lexiconDir() + "/deictic_you.gesture");
 }
 
 TEST(GestureLang, CommentsBlankLinesIndentationAndCrLf) {
@@ -772,7 +772,7 @@ TEST(GestureLang, ValidationErrors) {
 
 TEST(GestureLang, DocumentationExamplesParse) {
   // Every ```text block of docs/gesture-language.md that starts with GESTURE is a valid gesture.
-  const std::string doc = dataPath("docs/gesture-language.md");
+  const std::string doc = test_data::sourcePath("docs/gesture-language.md");
   std::ifstream in(doc);
   if (!in) GTEST_SKIP() << "no " << doc << " under this data root";
   std::stringstream ss;

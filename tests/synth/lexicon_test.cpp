@@ -13,8 +13,8 @@
 #include <string>
 
 #include "synth/agent.h"
-#include "synth/data_paths.h"
 #include "tests/synth/error_expect.h"
+#include "tests/test_data.h"
 
 namespace gesturelab::synth {
 namespace {
@@ -40,7 +40,7 @@ std::string matchedName(const Lexicon& lex, const ApmlTag& t) {
 }
 
 const Lexicon& shipped() {
-  static const Lexicon lex = Lexicon::load(defaultLexiconDir());
+  static const Lexicon lex = Lexicon::load(test_data::dataDir().lexiconDir());
   return lex;
 }
 
@@ -65,8 +65,8 @@ class ScratchDir {
   }
   // Copies a shipped gesture file (a valid prototype) under its own name.
   void copyShipped(const std::string& name) const {
-    fs::copy_file(defaultLexiconDir() + "/" + name + ".gesture", path_ / (name + ".gesture"),
-                  fs::copy_options::overwrite_existing);
+    fs::copy_file(test_data::dataDir().lexiconDir() + "/" + name + ".gesture",
+                  path_ / (name + ".gesture"), fs::copy_options::overwrite_existing);
   }
 
  private:
@@ -88,7 +88,7 @@ TEST(Lexicon, ShippedLexiconLoads) {
     EXPECT_EQ(g->name, r.gesture);
     EXPECT_GE(g->strokeEnd(), 0);
     EXPECT_LE(g->strokeBegin(), g->strokeEnd());
-    EXPECT_EQ(r.loc.file, defaultLexiconDir() + "/functions.xml");
+    EXPECT_EQ(r.loc.file, test_data::dataDir().lexiconDir() + "/functions.xml");
     EXPECT_GT(r.loc.line, 1);
   }
   EXPECT_EQ(lex.rest().name, "rest");
@@ -102,7 +102,7 @@ TEST(Lexicon, EveryShippedGestureFileParsesAndIsUsed) {
   std::set<std::string> referenced;
   for (const LexiconRule& r : lex.rules()) referenced.insert(r.gesture);
   int files = 0;
-  for (const auto& entry : fs::directory_iterator(defaultLexiconDir())) {
+  for (const auto& entry : fs::directory_iterator(test_data::dataDir().lexiconDir())) {
     if (entry.path().extension() != ".gesture") continue;
     ++files;
     const std::string stem = entry.path().stem().string();

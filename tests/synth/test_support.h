@@ -8,20 +8,20 @@
 
 #include "synth/agent.h"
 #include "synth/apml.h"
-#include "synth/data_paths.h"
 #include "synth/lexicon.h"
 #include "synth/speech.h"
 #include "synth/synthesize.h"
+#include "tests/test_data.h"
 
 namespace gesturelab::synth::testing {
 
 inline const Lexicon& builtinLexicon() {
-  static const Lexicon lex = Lexicon::load(defaultLexiconDir());
+  static const Lexicon lex = Lexicon::load(test_data::dataDir().lexiconDir());
   return lex;
 }
 
 inline const AgentProfile& defaultAgent() {
-  static const AgentProfile agent = loadAgentProfile(defaultAgentFile());
+  static const AgentProfile agent = loadAgentProfile(test_data::dataDir().agentFile());
   return agent;
 }
 
@@ -40,7 +40,7 @@ inline const Utterance& utterance(const std::string& name) {
   auto it = cache.find(name);
   if (it == cache.end()) {
     Utterance u;
-    u.apml = loadApml(builtinUtterance(name));
+    u.apml = loadApml(test_data::dataDir().utterance(name));
     SpeechOptions so;
     so.audio = false;
     u.speech = synthesizeSpeech(u.apml.words, so);
