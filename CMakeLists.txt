@@ -54,6 +54,26 @@ add_subdirectory(synth)
 add_subdirectory(render)
 add_subdirectory(cli)
 
+# `cpack -G DEB` in the build directory: gesturelab_VERSION_ARCH.deb installing /usr/bin/gesturelab
+# and /usr/share/gesturelab; Depends from dpkg-shlibdeps plus the label font's package.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME gesturelab)
+set(CPACK_PACKAGE_VENDOR GestureLab)
+set(CPACK_PACKAGE_CONTACT "GestureLab maintainers <gesturelab@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "expressive gesture synthesis (GRETA model) with an offscreen renderer")
+string(CONCAT CPACK_DEBIAN_PACKAGE_DESCRIPTION
+       "Synthesizes communicative gestures from APML utterances with the expressivity model of\n"
+       "Hartmann, Mancini and Pelachaud (GRETA), exports them as JSON, BVH and MPEG-4 BAP and\n"
+       "renders them offscreen to MP4 clips with their flite speech.")
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS fonts-dejavu-core)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_STRIP_FILES ON)
+include(CPack)
+
 if(GESTURELAB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -54,7 +54,8 @@ set_tests_properties(cli PROPERTIES LABELS cli)
 add_test(NAME render_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_cli_test.sh
          $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
 set_tests_properties(render_cli PROPERTIES LABELS "cli;render")
-# `cmake --install` of this build tree, moved elsewhere, finds its data relative to itself.
+# `cmake --install` of this build tree, moved elsewhere, finds its data relative to itself; and
+# `cpack -G DEB` makes a package with the installed layout under /usr.
 add_test(NAME install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/install_test.sh
          $<TARGET_FILE:gesturelab> ${PROJECT_BINARY_DIR})
 set_tests_properties(install PROPERTIES LABELS cli TIMEOUT 180)

@@ -2,7 +2,7 @@
 # An installed gesturelab finds its data relative to itself: `cmake --install` into a prefix,
 # the prefix moved elsewhere, run from another directory with GESTURELAB_DATA unset. --data and
 # GESTURELAB_DATA override that (cli/data_lookup.h); a directory without the data is an error
-# naming it.
+# naming it. `cpack -G DEB` packages the same layout under /usr.
 #   install_test.sh BUILD_BINARY BUILD_DIR
 set -u
 BIN="$1"
@@ -94,4 +94,23 @@ mkdir -p "$T/lone/bin" && cp "$P/bin/gesturelab" "$T/lone/bin/"
 BIN="$T/lone/bin/gesturelab"
 expect_error "no data anywhere" "$T/lone/share/gesturelab.*$T/lone/bin/share/gesturelab" "$T/x.json" synth "$UTT" --out "$T/x.json"
 
+# The Debian package: /usr/bin/gesturelab, /usr/share/gesturelab/..., Depends with the libraries
+# (dpkg-shlibdeps) and the label font.
+if command -v dpkg-deb >/dev/null && (cd "$BUILD" && cpack -G DEB -B "$T/pkg" >"$T/cpack.log" 2>&1); then
+  deb=$(ls "$T"/pkg/gesturelab_*.deb 2>/dev/null | head -1)
+  if [[ -n "$deb" ]]; then
+    dpkg-deb -c "$deb" | awk '{print $6}' >"$T/contents"
+    for f in ./usr/bin/gesturelab ./usr/share/gesturelab/presets.xml ./usr/share/gesturelab/lexicon/functions.xml \
+             ./usr/share/gesturelab/agents/default.xml ./usr/share/gesturelab/utterances/fig2.apml; do
+      grep -q -x -F "$f" "$T/contents" && ok || bad "the package lacks $f"
+    done
+    depends=$(dpkg-deb -f "$deb" Depends)
+    grep -q fonts-dejavu-core <<<"$depends" && grep -q libavcodec <<<"$depends" && ok ||
+      bad "package Depends: $depends"
+  else
+    bad "cpack wrote no gesturelab_*.deb: $(cat "$T/cpack.log")"
+  fi
+else
+  bad "cpack -G DEB failed: $(cat "$T/cpack.log" 2>/dev/null)"
+fi
 finish install
