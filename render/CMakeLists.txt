@@ -1,5 +1,10 @@
-# gesturelab::render — offscreen OpenGL (OSMesa) body renderer, libav encoder, composites, stills.
+# gesturelab::render — offscreen OpenGL (OSMesa or EGL surfaceless) body renderer, libav encoder,
+# composites, stills.
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# glvnd's libEGL only: it exports no gl* functions, so the renderer's gl* calls stay libOSMesa's
+# (Mesa's shared glapi, which serves both backends; see gl_context.cpp). Do not link libOpenGL
+# or libGL here.
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale libswresample)
 pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
 find_package(PNG REQUIRED)
@@ -8,6 +13,8 @@ find_package(Threads REQUIRED)
 add_library(gesturelab_render
   error.cpp
   gl_context.cpp
+  gl_context_osmesa.cpp
+  gl_context_egl.cpp
   mesh.cpp
   renderer.cpp
   image.cpp
@@ -28,4 +35,5 @@ target_compile_definitions(gesturelab_render PRIVATE GL_GLEXT_PROTOTYPES
   GESTURELAB_FONT_FILE="/usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf")
 target_link_libraries(gesturelab_render
   PUBLIC gesturelab::synth gesturelab::options
-  PRIVATE PkgConfig::OSMESA PkgConfig::LIBAV PkgConfig::FREETYPE PNG::PNG Threads::Threads)
+  PRIVATE PkgConfig::OSMESA PkgConfig::EGL PkgConfig::LIBAV PkgConfig::FREETYPE PNG::PNG
+          Threads::Threads)

@@ -122,7 +122,8 @@ void checkParentDirectory(const std::string& path, const std::string& what) {
 
 bool sameOptions(const RenderOptions& a, const RenderOptions& b) {
   return a.width == b.width && a.height == b.height && a.samples == b.samples &&
-         a.flat_colour == b.flat_colour && a.cache_static_layer == b.cache_static_layer;
+         a.flat_colour == b.flat_colour && a.cache_static_layer == b.cache_static_layer &&
+         a.gl_backend == b.gl_backend;
 }
 
 bool sameSkeleton(const synth::Skeleton& a, const synth::Skeleton& b) {

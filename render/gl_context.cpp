@@ -1,95 +1,95 @@
-// OSMesa backend of GlContext (Mesa's off-screen interface; with Mesa >= 20 it is the gallium
-// llvmpipe software rasteriser).
+// GlContext's interface, the backend selection (createGlContext) and its report; the backends
+// are gl_context_osmesa.cpp and gl_context_egl.cpp.
+//
+// GL dispatch with both backends in one binary (Mesa 22.3, Debian 12): libOSMesa exports every
+// gl* entry point, and so do glvnd's libOpenGL/libGL; a direct gl* call binds to the first of
+// them the executable links. This library links libOSMesa and glvnd's libEGL only (no libOpenGL,
+// no libGL), so every gl* call is libOSMesa's entry point, which dispatches through the
+// per-thread table of Mesa's shared glapi (libglapi.so.0). Both OSMesa and the EGL vendor
+// library libEGL_mesa (its DRI driver) link that same libglapi and set that table on
+// make-current, so the calls reach whichever backend bound the thread last: the render tests
+// check it with pixels, one backend and the other interleaved in one process. Linking
+// libOpenGL first instead sends the calls through glvnd's libGLdispatch, which only EGL
+// updates: OSMesa then draws nothing once an EGL context was bound and unbound. Loading every
+// function through the backend's GetProcAddress would also serve a non-Mesa EGL vendor, at the
+// cost of a function table in the renderer; createEglContext refuses such a vendor instead.
 #include "render/gl_context.h"
 
-#include <GL/gl.h>
-#include <GL/osmesa.h>
-
-#include <cstdint>
 #include <memory>
 #include <string>
-#include <vector>
+#include <string_view>
 
 #include "render/error.h"
+#include "render/gl_context_backend.h"
 
 namespace gesturelab::render {
 
 GlContext::~GlContext() = default;
 
+namespace detail {
+
 namespace {
-
-struct OsMesaDeleter {
-  void operator()(osmesa_context* ctx) const {
-    if (OSMesaGetCurrentContext() == ctx)
-      OSMesaMakeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
-    OSMesaDestroyContext(ctx);
-  }
-};
-
-std::string glString(GLenum name) {
-  const auto* s = reinterpret_cast<const char*>(glGetString(name));
-  return s ? s : "?";
-}
-
-class OsMesaContext final : public GlContext {
- public:
-  OsMesaContext(int width, int height) : width_(width), height_(height) {
-    const int attribs[] = {OSMESA_FORMAT,
-                           OSMESA_RGBA,
-                           OSMESA_DEPTH_BITS,
-                           24,
-                           OSMESA_STENCIL_BITS,
-                           0,
-                           OSMESA_ACCUM_BITS,
-                           0,
-                           OSMESA_PROFILE,
-                           OSMESA_CORE_PROFILE,
-                           OSMESA_CONTEXT_MAJOR_VERSION,
-                           3,
-                           OSMESA_CONTEXT_MINOR_VERSION,
-                           3,
-                           0};
-    ctx_.reset(OSMesaCreateContextAttribs(attribs, nullptr));
-    if (!ctx_) {
-      throw RenderError("OSMesa: cannot create an OpenGL 3.3 core-profile RGBA context");
-    }
-    buffer_.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4);
-    makeCurrent();
-    description_ = "OSMesa: " + glString(GL_RENDERER) + ", OpenGL " + glString(GL_VERSION);
-  }
-
-  void makeCurrent() override {
-    if (OSMesaGetCurrentContext() == ctx_.get()) return;
-    if (!OSMesaMakeCurrent(ctx_.get(), buffer_.data(), GL_UNSIGNED_BYTE, width_, height_)) {
-      throw RenderError("OSMesa: cannot make the context current (" + std::to_string(width_) + "x" +
-                        std::to_string(height_) + " RGBA buffer)");
-    }
-  }
-
-  void release() override {
-    if (OSMesaGetCurrentContext() == ctx_.get()) OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
-  }
-
-  std::string description() const override { return description_; }
-
- private:
-  int width_, height_;
-  std::vector<std::uint8_t> buffer_;  // the default framebuffer's colour buffer, RGBA8
-  std::unique_ptr<osmesa_context, OsMesaDeleter> ctx_;  // declared after buffer_: freed first
-  std::string description_;
-};
-
+thread_local const GlContext* tls_bound = nullptr;
 }  // namespace
 
-std::unique_ptr<GlContext> createOsMesaContext(int width, int height) {
-  if (width < 1 || height < 1) {
-    throw RenderError("OSMesa: context size " + std::to_string(width) + "x" +
-                      std::to_string(height) + " is not positive");
+const GlContext* boundContext() { return tls_bound; }
+void setBoundContext(const GlContext* context) { tls_bound = context; }
+
+}  // namespace detail
+
+std::string_view toString(GlBackend backend) {
+  switch (backend) {
+    case GlBackend::Auto:
+      return "auto";
+    case GlBackend::OsMesa:
+      return "osmesa";
+    case GlBackend::Egl:
+      return "egl";
   }
-  // OSMESA_MAX_WIDTH/HEIGHT need a current context; Mesa's limit is the GL maximum viewport
-  // (16384 for llvmpipe), and OSMesaMakeCurrent refuses anything larger, which makeCurrent()
-  // reports.
-  return std::make_unique<OsMesaContext>(width, height);
+  return "?";
+}
+
+GlBackend parseGlBackend(std::string_view name) {
+  for (const GlBackend b : {GlBackend::Auto, GlBackend::OsMesa, GlBackend::Egl}) {
+    if (name == toString(b)) return b;
+  }
+  throw RenderError("GL backend", "'" + std::string(name) + "' is not one of auto, osmesa, egl");
+}
+
+std::unique_ptr<GlContext> createGlContext(GlBackend backend, int width, int height) {
+  switch (backend) {
+    case GlBackend::OsMesa:
+      return createOsMesaContext(width, height);
+    case GlBackend::Egl:
+      return createEglContext(width, height);
+    case GlBackend::Auto:
+      break;
+  }
+  std::string osmesa_error;
+  try {
+    return createOsMesaContext(width, height);
+  } catch (const RenderError& e) {
+    osmesa_error = e.what();
+  }
+  try {
+    return createEglContext(width, height);
+  } catch (const RenderError& e) {
+    throw RenderError("GL backend auto", osmesa_error + "; " + e.what());
+  }
+}
+
+std::string glBackendReport() {
+  std::string auto_pick = "none", lines;
+  for (const GlBackend b : {GlBackend::OsMesa, GlBackend::Egl}) {
+    lines += "\n  " + std::string(toString(b)) + ": ";
+    try {
+      lines += createGlContext(b, 2, 2)->description();
+      if (auto_pick == "none") auto_pick = toString(b);  // Auto's order: OSMesa, then EGL
+    } catch (const RenderError& e) {
+      lines += "unavailable (" + std::string(e.what()) + ")";
+    }
+  }
+  return "GL backend auto: " + auto_pick + lines;
 }
 
 }  // namespace gesturelab::render

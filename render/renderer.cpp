@@ -364,7 +364,7 @@ BodyRenderer::BodyRenderer(const synth::Skeleton& skeleton, const RenderOptions&
   if (d.slot_count > 255) throw RenderError("skeleton has too many joints for the renderer");
 
   // The default framebuffer is unused (everything is drawn into FBOs): keep it tiny.
-  d.context = createOsMesaContext(2, 2);
+  d.context = createGlContext(options.gl_backend, 2, 2);
   d.context->makeCurrent();
 
   GLint max_samples = 0, max_uniforms = 0;

@@ -1,5 +1,6 @@
 // Offscreen body renderer: the mannequin of render/mesh.h posed by an animation frame, drawn with
-// OpenGL 3.3 core through an OSMesa context, multisampled, read back as an RGBA image.
+// OpenGL 3.3 core through an OSMesa or EGL context (render/gl_context.h), multisampled, read back
+// as an RGBA image.
 //
 // Camera (world frame of docs/design.md: metres, +x the agent's left, +y up, +z towards the
 // viewer): a perspective camera on the +z axis at (0, kCameraHeight, kCameraDistance) looking
@@ -23,6 +24,7 @@
 #include <memory>
 #include <string>
 
+#include "render/gl_context.h"
 #include "render/image.h"
 #include "render/mesh.h"
 #include "synth/animation.h"
@@ -51,6 +53,8 @@ struct RenderOptions {
   // moving parts' screen rectangles and draws only the arms, hands and mouth over it. The pixels
   // are the same as drawing every part every frame (false: what the tests compare against).
   bool cache_static_layer = true;
+  // The GL context's backend. On llvmpipe (no GPU) OSMesa and EGL give the same pixels.
+  GlBackend gl_backend = GlBackend::Auto;
 };
 
 using Rgb = std::array<std::uint8_t, 3>;
@@ -68,8 +72,8 @@ inline constexpr Rgb kLitBackground = {128, 128, 128};
 class BodyRenderer {
  public:
   // Throws RenderError for invalid options (size 0, odd, > kMaxImageSize; samples < 0 or above
-  // GL_MAX_SAMPLES), an incomplete framebuffer, a shader that does not compile, or a skeleton
-  // the mannequin cannot be built for.
+  // GL_MAX_SAMPLES), an incomplete framebuffer, a shader that does not compile, a skeleton the
+  // mannequin cannot be built for, or no context from options.gl_backend (render/gl_context.h).
   BodyRenderer(const synth::Skeleton& skeleton, const RenderOptions& options);
   ~BodyRenderer();
   BodyRenderer(const BodyRenderer&) = delete;

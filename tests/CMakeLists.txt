@@ -24,6 +24,7 @@ gtest_discover_tests(synth_tests PROPERTIES LABELS synth DISCOVERY_TIMEOUT 60)
 
 add_executable(render_tests
   render/renderer_test.cpp
+  render/gl_context_test.cpp
   render/image_test.cpp
   render/encoder_test.cpp
   render/composite_test.cpp
