@@ -120,6 +120,7 @@ struct RenderCommand {
   std::string utterance;
   std::string out, raw, still, contact_sheet, size = "640x480", x264_preset = "veryfast";
   std::string lexicon;
+  std::string gl = "auto";  // render::parseGlBackend's names
   int fps = 25, crf = 23, samples = 4;
   std::uint64_t seed = 1;
   bool flat = false;
@@ -143,6 +144,7 @@ int runRender(const RenderCommand& rc) {
   options.encode.preset = rc.x264_preset;
   options.render.flat_colour = rc.flat;
   options.render.samples = rc.samples;
+  options.render.gl_backend = render::parseGlBackend(rc.gl);
   options.raw_path = rc.raw;
   options.still_path = rc.still;
   render::validate(options.encode);
@@ -261,6 +263,18 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--samples", rc.samples, "multisample antialiasing samples (0, 2 or 4)")
       ->capture_default_str();
   render_cmd->add_flag("--flat", rc.flat, "flat-colour test rendering (no shading)");
+  render_cmd->add_option("--gl", rc.gl, "OpenGL backend: auto (OSMesa, else EGL), osmesa or egl")
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](const std::string& value) {
+            try {
+              render::parseGlBackend(value);
+              return std::string();
+            } catch (const render::RenderError& e) {
+              return e.message();
+            }
+          },
+          "auto|osmesa|egl"));
   render_cmd->add_option("--lexicon", rc.lexicon, "gesture lexicon directory (default: built-in)");
   render_cmd->add_option("--seed", rc.seed, "seed of the ADDNOISE hold noise");
   rc.expr.add(*render_cmd);

@@ -29,11 +29,21 @@ else
   bad "render failed on $UTT"
 fi
 
+# Both GL backends give the same frames (flat colours, raw RGBA).
+for gl in osmesa egl; do
+  if ! "$BIN" render "$UTT" --flat --size 160x120 --gl "$gl" --raw "$T/$gl.rgba" 2>"$T/stderr"; then
+    bad "--gl $gl failed: $(cat "$T/stderr")"
+  fi
+done
+if [[ -s "$T/osmesa.rgba" ]] && cmp -s "$T/osmesa.rgba" "$T/egl.rgba"; then ok; else bad "--gl osmesa and --gl egl frames differ"; fi
+rm -f "$T/osmesa.rgba" "$T/egl.rgba"
+
 printf '<performative type="announce">\n  <rheme> </rheme>\n</performative>\n' >"$T/empty.apml"
 expect_error "odd width" "width" "$T/out.mp4" render "$UTT" --size 641x480 --out "$T/out.mp4"
 expect_error "bad size syntax" "--size" "$T/out.mp4" render "$UTT" --size big --out "$T/out.mp4"
 expect_error "fps 0" "fps" "$T/out.mp4" render "$UTT" --fps 0 --out "$T/out.mp4"
 expect_error "crf 60" "crf" "$T/out.mp4" render "$UTT" --crf 60 --out "$T/out.mp4"
+expect_error "unknown GL backend" "--gl.*bogus" "$T/out.mp4" render "$UTT" --gl bogus --out "$T/out.mp4"
 expect_error "unwritable output" "nonexistent" "/nonexistent/dir/out.mp4" render "$UTT" --out /nonexistent/dir/out.mp4
 expect_error "not mp4" "out.avi" "$T/out.avi" render "$UTT" --out "$T/out.avi"
 expect_error "no words" "empty.apml" "$T/out.mp4" render "$T/empty.apml" --out "$T/out.mp4"
