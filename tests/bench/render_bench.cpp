@@ -61,12 +61,14 @@ void setFramesPerSecond(benchmark::State& state, std::size_t frames) {
 }
 
 // BodyRenderer alone: every frame of the utterance at 640x480; args: samples, static layer
-// cached (1) or every part drawn every frame (0). Set LP_NUM_THREADS=0 for one thread's cost.
+// cached (1) or every part drawn every frame (0), GL backend (0 OSMesa, 1 EGL surfaceless). Set
+// LP_NUM_THREADS=0 for one thread's cost.
 void BM_RenderFrames(benchmark::State& state) {
   const synth::Animation& anim = gurleyBrown();
   render::RenderOptions ro;
   ro.samples = static_cast<int>(state.range(0));
   ro.cache_static_layer = state.range(1) != 0;
+  ro.gl_backend = state.range(2) != 0 ? render::GlBackend::Egl : render::GlBackend::OsMesa;
   render::BodyRenderer renderer(anim.skeleton, ro);
   const render::MouthEnvelope mouth(anim.speech);
   render::Image img;
@@ -77,10 +79,14 @@ void BM_RenderFrames(benchmark::State& state) {
   setFramesPerSecond(state, anim.frames.size());
 }
 BENCHMARK(BM_RenderFrames)
-    ->Args({4, 1})
-    ->Args({4, 0})
-    ->Args({0, 1})
-    ->Args({0, 0})
+    ->Args({4, 1, 0})
+    ->Args({4, 1, 1})
+    ->Args({4, 0, 0})
+    ->Args({4, 0, 1})
+    ->Args({0, 1, 0})
+    ->Args({0, 1, 1})
+    ->Args({0, 0, 0})
+    ->Args({0, 0, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Repetitions(5)
