@@ -76,23 +76,21 @@ bool hasExtension(const char* list, const char* name) {
   return false;
 }
 
-// The initialised surfaceless display, shared by every EglContext of the process: EGL returns
-// the same EGLDisplay for the same platform arguments, and eglTerminate would end every context
-// on it, so it is terminated when the last context that holds it is destroyed.
+// The initialised surfaceless display, shared by every EglContext of the process (EGL returns
+// the same EGLDisplay for the same platform arguments) and kept initialised until the process
+// ends: eglTerminate would end every context on it, unload Mesa's driver (dlclose: whatever the
+// driver still held could then no longer be told from a leak by LeakSanitizer) and make the next
+// context load it again. The contexts themselves are destroyed with their EglContext.
 class EglDisplay {
  public:
-  static std::shared_ptr<EglDisplay> get() {
+  // The display, initialised at the first call that succeeds. Throws RenderError ("EGL").
+  static const EglDisplay& get() {
     static std::mutex mutex;
-    static std::weak_ptr<EglDisplay> shared;
+    static const EglDisplay* display = nullptr;  // never deleted: see above
     const std::lock_guard lock(mutex);
-    std::shared_ptr<EglDisplay> d = shared.lock();
-    if (!d) {
-      d.reset(new EglDisplay());
-      shared = d;
-    }
-    return d;
+    if (!display) display = new EglDisplay();
+    return *display;
   }
-  ~EglDisplay() { eglTerminate(display_); }
   EglDisplay(const EglDisplay&) = delete;
   EglDisplay& operator=(const EglDisplay&) = delete;
 
@@ -128,7 +126,7 @@ class EglDisplay {
 
 class EglContext final : public GlContext {
  public:
-  EglContext() : display_(EglDisplay::get()) {
+  EglContext() : display_(&EglDisplay::get()) {
     if (!eglBindAPI(EGL_OPENGL_API)) throw eglFailure("eglBindAPI (OpenGL)");
     const EGLint attribs[] = {EGL_CONTEXT_MAJOR_VERSION,
                               3,
@@ -215,7 +213,7 @@ class EglContext final : public GlContext {
     detail::setBoundContext(nullptr);
   }
 
-  std::shared_ptr<EglDisplay> display_;  // outlives ctx_
+  const EglDisplay* display_;  // lives as long as the process
   EGLContext ctx_ = EGL_NO_CONTEXT;
   std::string description_;
 };
