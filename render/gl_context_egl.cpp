@@ -95,7 +95,6 @@ class EglDisplay {
   EglDisplay& operator=(const EglDisplay&) = delete;
 
   EGLDisplay handle() const { return display_; }
-  const std::string& version() const { return version_; }
 
  private:
   EglDisplay() {
@@ -109,7 +108,6 @@ class EglDisplay {
     if (display_ == EGL_NO_DISPLAY) throw eglFailure("eglGetPlatformDisplay (surfaceless)");
     EGLint major = 0, minor = 0;
     if (!eglInitialize(display_, &major, &minor)) throw eglFailure("eglInitialize (surfaceless)");
-    version_ = std::to_string(major) + "." + std::to_string(minor);
     const char* ext = eglQueryString(display_, EGL_EXTENSIONS);
     if (!hasExtension(ext, "EGL_KHR_surfaceless_context") ||
         !hasExtension(ext, "EGL_KHR_no_config_context")) {
@@ -121,7 +119,6 @@ class EglDisplay {
   }
 
   EGLDisplay display_ = EGL_NO_DISPLAY;
-  std::string version_;
 };
 
 class EglContext final : public GlContext {
