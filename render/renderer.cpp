@@ -397,7 +397,7 @@ struct BodyRenderer::Impl {
 void BodyRenderer::Impl::createContext(Impl& d) {
   const RenderOptions& options = d.options;
   // The default framebuffer is unused (everything is drawn into FBOs): keep it tiny.
-  d.context = createOsMesaContext(2, 2);
+  d.context = createGlContext(options.gl_backend, 2, 2);
   d.context->makeCurrent();
 
   GLint max_samples = 0, max_uniforms = 0;
