@@ -15,6 +15,7 @@
 #include "render/composite.h"
 #include "render/encoder.h"
 #include "render/error.h"
+#include "render/gl_context.h"
 #include "render/limits.h"
 #include "render/stills.h"
 #include "synth/data_dir.h"
@@ -234,8 +235,11 @@ cli::FoundData findData(const CLI::Option& data_flag, const std::string& data_op
 
 // `gesturelab --version`: "gesturelab VERSION", then one line per runtime component
 // ("data: DIR (from SOURCE)"). Exits 1 when the data directory cannot be found.
+// The version, the data directory in use and where it came from, and the GL backends (which one
+// `--gl auto` takes, and what each is on this machine). Exit status 1 when no data is found.
 int printVersion(const CLI::Option& data_flag, const std::string& data_option) {
   std::printf("gesturelab %s\n", GESTURELAB_VERSION);
+  int status = 0;
   try {
     const cli::FoundData found = findData(data_flag, data_option);
     std::printf("data: %s (from %.*s)\n", found.dir.root().c_str(),
@@ -244,9 +248,10 @@ int printVersion(const CLI::Option& data_flag, const std::string& data_option) {
   } catch (const synth::SynthError& e) {
     std::fflush(stdout);
     std::fprintf(stderr, "gesturelab: error: %s\n", e.what());
-    return 1;
+    status = 1;
   }
-  return 0;
+  std::printf("%s\n", render::glBackendReport().c_str());
+  return status;
 }
 
 // Thrown by the --version flag's callback, which CLI11 runs before it checks that a subcommand

@@ -56,6 +56,15 @@ GlBackend parseGlBackend(std::string_view name) {
   throw RenderError("GL backend", "'" + std::string(name) + "' is not one of auto, osmesa, egl");
 }
 
+namespace {
+
+// What Auto tries, in this order. OSMesa first: EGL picks a GPU driver wherever a render node
+// exists, so with EGL first the default pixels (and MP4 bytes) would differ from machine to
+// machine; OSMesa is llvmpipe everywhere.
+constexpr GlBackend kAutoOrder[] = {GlBackend::OsMesa, GlBackend::Egl};
+
+}  // namespace
+
 std::unique_ptr<GlContext> createGlContext(GlBackend backend, int width, int height) {
   switch (backend) {
     case GlBackend::OsMesa:
@@ -65,26 +74,24 @@ std::unique_ptr<GlContext> createGlContext(GlBackend backend, int width, int hei
     case GlBackend::Auto:
       break;
   }
-  std::string osmesa_error;
-  try {
-    return createOsMesaContext(width, height);
-  } catch (const RenderError& e) {
-    osmesa_error = e.what();
+  std::string errors;
+  for (const GlBackend b : kAutoOrder) {
+    try {
+      return createGlContext(b, width, height);
+    } catch (const RenderError& e) {
+      errors += (errors.empty() ? "" : "; ") + std::string(e.what());
+    }
   }
-  try {
-    return createEglContext(width, height);
-  } catch (const RenderError& e) {
-    throw RenderError("GL backend auto", osmesa_error + "; " + e.what());
-  }
+  throw RenderError("GL backend auto", errors);
 }
 
 std::string glBackendReport() {
   std::string auto_pick = "none", lines;
-  for (const GlBackend b : {GlBackend::OsMesa, GlBackend::Egl}) {
+  for (const GlBackend b : kAutoOrder) {
     lines += "\n  " + std::string(toString(b)) + ": ";
     try {
       lines += createGlContext(b, 2, 2)->description();
-      if (auto_pick == "none") auto_pick = toString(b);  // Auto's order: OSMesa, then EGL
+      if (auto_pick == "none") auto_pick = toString(b);
     } catch (const RenderError& e) {
       lines += "unavailable (" + std::string(e.what()) + ")";
     }

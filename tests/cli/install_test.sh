@@ -39,6 +39,11 @@ if "$P/bin/gesturelab" --version >"$T/version" 2>&1; then
     bad "--version first line: $(head -1 "$T/version")"
   grep -q -x -F "data: $DATA (from the executable's location)" "$T/version" && ok ||
     bad "--version data line: $(cat "$T/version")"
+  # ... and the GL backend that --gl auto takes, then what each backend is here.
+  grep -q -x -E 'GL backend auto: (osmesa|egl)' "$T/version" && ok ||
+    bad "--version GL line: $(cat "$T/version")"
+  grep -q -E '^  osmesa: (OSMesa: |unavailable)' "$T/version" && grep -q -E '^  egl: (EGL |unavailable)' "$T/version" && ok ||
+    bad "--version backend lines: $(cat "$T/version")"
 else
   bad "--version failed: $(cat "$T/version")"
 fi
