@@ -242,6 +242,9 @@ class Parser {
   Suffixed suffixed(const Line& l, const Token& t) const;
   double number(const Line& l, const Token& t, std::string_view what) const;
   Block& block(const Line& l);
+  // Each pose keyword once per hand and frame: fails at the line's keyword when `first_line` is
+  // already set (naming that line), else records this line in it.
+  void claim(const Line& l, int& first_line, std::string_view what) const;
   bool twoHandedBlocks() const { return proto_.hands == Handedness::Both && !proto_.mirrored; }
 
   std::string_view text_;
@@ -263,6 +266,15 @@ void Parser::expectCount(const Line& l, std::size_t n, const std::string& what) 
       << (l.tokens.size() - 1 == 1 ? " token" : " tokens");
     fail(l, l.tokens[0], m.str());
   }
+}
+
+void Parser::claim(const Line& l, int& first_line, std::string_view what) const {
+  if (first_line != 0) {
+    fail(l, l.tokens[0],
+         "duplicate " + std::string(what) + " for this hand in this frame (first at line " +
+             std::to_string(first_line) + ")");
+  }
+  first_line = l.number;
 }
 
 Suffixed Parser::suffixed(const Line& l, const Token& t) const {
@@ -429,12 +441,8 @@ void Parser::handBlock(const Line& l) {
 
 // ARM <X> <Y> <Z>: the wrist target as McNeill sectors, each optionally :fixed.
 void Parser::armSectors(const Line& l) {
-  const Token& kw = l.tokens[0];
   Block& b = block(l);
-  if (b.arm_line)
-    fail(l, kw,
-         "duplicate ARM/POSITION for this hand in this frame (first at line " +
-             std::to_string(b.arm_line) + ")");
+  claim(l, b.arm_line, "ARM/POSITION");
   expectCount(l, 3, "3 sector tokens (ARM <X> <Y> <Z>)");
   ArmSpec arm;
   Suffixed x = suffixed(l, l.tokens[1]), y = suffixed(l, l.tokens[2]), z = suffixed(l, l.tokens[3]);
@@ -460,18 +468,13 @@ void Parser::armSectors(const Line& l) {
   arm.y_fixed = y.fixed;
   arm.z_fixed = z.fixed;
   b.arm = arm;
-  b.arm_line = l.number;
 }
 
 // POSITION <dx> <dy> <dz>: the wrist target in metres from the solar plexus, each optionally
 // :fixed (one of ARM/POSITION per hand and frame).
 void Parser::armPosition(const Line& l) {
-  const Token& kw = l.tokens[0];
   Block& b = block(l);
-  if (b.arm_line)
-    fail(l, kw,
-         "duplicate ARM/POSITION for this hand in this frame (first at line " +
-             std::to_string(b.arm_line) + ")");
+  claim(l, b.arm_line, "ARM/POSITION");
   expectCount(l, 3, "3 numbers (POSITION <dx> <dy> <dz>, metres from the solar plexus)");
   ArmSpec arm;
   glm::dvec3 p{0.0};
@@ -485,23 +488,18 @@ void Parser::armPosition(const Line& l) {
   }
   arm.position = p;
   b.arm = arm;
-  b.arm_line = l.number;
 }
 
 // HAND <form>[:fixed] [<thumb>]: the hand shape.
 void Parser::handShape(const Line& l) {
-  const Token& kw = l.tokens[0];
   Block& b = block(l);
-  if (b.hand_line)
-    fail(l, kw,
-         "duplicate HAND for this hand in this frame (first at line " +
-             std::to_string(b.hand_line) + ")");
+  claim(l, b.hand_line, "HAND");
   if (l.tokens.size() != 2 && l.tokens.size() != 3) {
     std::ostringstream m;
     m << "HAND expects a hand form and an optional thumb form (HAND <form>[:fixed] [<thumb>]), "
          "got "
       << (l.tokens.size() - 1) << (l.tokens.size() - 1 == 1 ? " token" : " tokens");
-    fail(l, kw, m.str());
+    fail(l, l.tokens[0], m.str());
   }
   HandSpec hand;
   Suffixed f = suffixed(l, l.tokens[1]);
@@ -528,17 +526,12 @@ void Parser::handShape(const Line& l) {
     hand.thumb = *thumb;
   }
   b.hand = hand;
-  b.hand_line = l.number;
 }
 
 // WRIST FB<dir> Palm<dir>: finger-base and palm directions, perpendicular to each other.
 void Parser::wristDirections(const Line& l) {
-  const Token& kw = l.tokens[0];
   Block& b = block(l);
-  if (b.wrist_line)
-    fail(l, kw,
-         "duplicate WRIST for this hand in this frame (first at line " +
-             std::to_string(b.wrist_line) + ")");
+  claim(l, b.wrist_line, "WRIST");
   expectCount(l, 2, "2 tokens (WRIST FB<dir> Palm<dir>)");
   WristSpec w;
   Suffixed fb = suffixed(l, l.tokens[1]), palm = suffixed(l, l.tokens[2]);
@@ -567,17 +560,12 @@ void Parser::wristDirections(const Line& l) {
              "' (expected a palm direction perpendicular to the fingers)");
   w.fixed = fb.fixed || palm.fixed;
   b.wrist = w;
-  b.wrist_line = l.number;
 }
 
 // SWIVEL <radians>: the elbow swivel, in [0, pi/2] (0 = elbow hanging straight down).
 void Parser::swivelAngle(const Line& l) {
-  const Token& kw = l.tokens[0];
   Block& b = block(l);
-  if (b.swivel_line)
-    fail(l, kw,
-         "duplicate SWIVEL for this hand in this frame (first at line " +
-             std::to_string(b.swivel_line) + ")");
+  claim(l, b.swivel_line, "SWIVEL");
   expectCount(l, 1, "one angle in radians (SWIVEL <radians>)");
   double v = number(l, l.tokens[1], "SWIVEL");
   // §5.3: θ is measured from the elbow hanging straight down and the spc formula clamps it to
@@ -587,20 +575,14 @@ void Parser::swivelAngle(const Line& l) {
          "SWIVEL " + std::string(l.tokens[1].text) +
              " out of range (expected radians in [0, 1.5708], 0 = elbow hanging straight down)");
   b.swivel = v;
-  b.swivel_line = l.number;
 }
 
 // ADDNOISE: noise on the segment from this key to the next.
 void Parser::addNoise(const Line& l) {
-  const Token& kw = l.tokens[0];
   Block& b = block(l);
-  if (b.noise_line)
-    fail(l, kw,
-         "duplicate ADDNOISE for this hand in this frame (first at line " +
-             std::to_string(b.noise_line) + ")");
+  claim(l, b.noise_line, "ADDNOISE");
   expectCount(l, 0, "no arguments");
   b.noise = true;
-  b.noise_line = l.number;
 }
 
 // One line inside STARTFRAME .. ENDFRAME: dispatches on the keyword group.
