@@ -32,37 +32,13 @@ extern "C" {
 #include "render/clip.h"
 #include "render/image.h"
 #include "synth/animation.h"
+#include "tests/temp_dir.h"
 
 namespace gesturelab::render::testing {
 
 namespace fs = std::filesystem;
 
-// A fresh folder under the system temporary folder, removed with its contents at scope end.
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "gesturelab_render_XXXXXX").string();
-    if (mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  const fs::path& path() const { return path_; }
-  // Names of everything in the folder, hidden temporaries included.
-  std::vector<std::string> entries() const {
-    std::vector<std::string> names;
-    for (const auto& e : fs::directory_iterator(path_)) names.push_back(e.path().filename());
-    return names;
-  }
-
- private:
-  fs::path path_;
-};
+using gesturelab::testing::TempDir;
 
 // --- synthetic inputs -----------------------------------------------------------------------
 
