@@ -379,20 +379,13 @@ void streamFrames(const StreamSpec& spec, const ClipOptions& options,
     throw RenderError(options.still_path, "the still frame was not rendered");
   }
 
-  const std::string committed = mp4 ? out_path : options.raw_path;
+  // The still first: if it cannot be written, the clip is not committed either, and a clip
+  // already at its path keeps its bytes (removing a committed clip would lose the old one).
+  if (want_still) writePng(still, options.still_path);
   if (mp4) {
     mp4->finish();
   } else {
     raw->finish();
-  }
-  if (want_still) {
-    try {
-      writePng(still, options.still_path);
-    } catch (...) {
-      std::error_code ec;
-      fs::remove(committed, ec);  // all or nothing
-      throw;
-    }
   }
 }
 

@@ -42,7 +42,7 @@ add_executable(render_tests
   render/clip_test.cpp
   render/yuv_test.cpp
 )
-target_link_libraries(render_tests PRIVATE gesturelab::render GTest::gtest_main gesturelab::options)
+target_link_libraries(render_tests PRIVATE gesturelab::render gesturelab::base GTest::gtest_main gesturelab::options)
 gesturelab_test_data(render_tests)
 gtest_discover_tests(render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
 

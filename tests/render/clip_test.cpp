@@ -7,12 +7,14 @@
 
 #include <atomic>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <set>
 #include <string>
 #include <thread>
 
+#include "base/file_io.h"
 #include "synth/apml.h"
 #include "tests/render/media_support.h"
 #include "tests/synth/test_support.h"
@@ -213,6 +215,28 @@ TEST(ClipTest, BadInputFailsWithAClearMessageAndLeavesNothing) {
   o = solidOptions(good);
   o.still_path = dir.file("missing/still.png");
   expectFailure(good, o, path, "missing", o.still_path);
+}
+
+// A still that cannot be written fails the clip before the clip replaces anything: an existing
+// clip keeps its bytes and no temporary is left.
+TEST(ClipTest, AStillThatCannotBeWrittenLeavesTheOldClip) {
+  TempDir dir;
+  const std::string path = dir.file("clip.mp4");
+  const std::string old_bytes = "an earlier clip";
+  base::writeFileAtomic(path, old_bytes);
+  const synth::Animation anim = testing::syntheticAnimation(10);
+  ClipOptions o = solidOptions(anim);
+  o.still_path = dir.file("still.png");
+  std::filesystem::create_directory(
+      o.still_path);  // its folder exists, but the name is taken by a folder
+  try {
+    renderClip(anim, o, path);
+    ADD_FAILURE() << "a still over a folder was accepted";
+  } catch (const RenderError& e) {
+    EXPECT_EQ(e.subject(), o.still_path) << e.what();
+  }
+  EXPECT_EQ(base::readFile(path), old_bytes);
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"clip.mp4", "still.png"}));
 }
 
 // --- mouth ----------------------------------------------------------------------------------
