@@ -245,6 +245,15 @@ class Parser {
   // Each pose keyword once per hand and frame: fails at the line's keyword when `first_line` is
   // already set (naming that line), else records this line in it.
   void claim(const Line& l, int& first_line, std::string_view what) const;
+  // The value `name` has in `table`; else fails at `t`: "unknown WHAT 'name' (expected ...)".
+  template <typename E, std::size_t N>
+  E tokenValue(const Line& l, const Token& t, std::string_view name, const Entry<E> (&table)[N],
+               std::string_view what) const {
+    if (const std::optional<E> v = lookup(table, name)) return *v;
+    fail(l, t,
+         "unknown " + std::string(what) + " '" + std::string(name) + "' (expected " +
+             alternatives(table) + ")");
+  }
   bool twoHandedBlocks() const { return proto_.hands == Handedness::Both && !proto_.mirrored; }
 
   std::string_view text_;
@@ -446,24 +455,9 @@ void Parser::armSectors(const Line& l) {
   expectCount(l, 3, "3 sector tokens (ARM <X> <Y> <Z>)");
   ArmSpec arm;
   Suffixed x = suffixed(l, l.tokens[1]), y = suffixed(l, l.tokens[2]), z = suffixed(l, l.tokens[3]);
-  auto sx = lookup(kSectorX, x.base);
-  if (!sx)
-    fail(
-        l, l.tokens[1],
-        "unknown X sector '" + std::string(x.base) + "' (expected " + alternatives(kSectorX) + ")");
-  auto sy = lookup(kSectorY, y.base);
-  if (!sy)
-    fail(
-        l, l.tokens[2],
-        "unknown Y sector '" + std::string(y.base) + "' (expected " + alternatives(kSectorY) + ")");
-  auto sz = lookup(kSectorZ, z.base);
-  if (!sz)
-    fail(
-        l, l.tokens[3],
-        "unknown Z sector '" + std::string(z.base) + "' (expected " + alternatives(kSectorZ) + ")");
-  arm.x = *sx;
-  arm.y = *sy;
-  arm.z = *sz;
+  arm.x = tokenValue(l, l.tokens[1], x.base, kSectorX, "X sector");
+  arm.y = tokenValue(l, l.tokens[2], y.base, kSectorY, "Y sector");
+  arm.z = tokenValue(l, l.tokens[3], z.base, kSectorZ, "Z sector");
   arm.x_fixed = x.fixed;
   arm.y_fixed = y.fixed;
   arm.z_fixed = z.fixed;
@@ -503,12 +497,7 @@ void Parser::handShape(const Line& l) {
   }
   HandSpec hand;
   Suffixed f = suffixed(l, l.tokens[1]);
-  auto form = lookup(kHandForms, f.base);
-  if (!form)
-    fail(l, l.tokens[1],
-         "unknown hand form '" + std::string(f.base) + "' (expected " + alternatives(kHandForms) +
-             ")");
-  hand.form = *form;
+  hand.form = tokenValue(l, l.tokens[1], f.base, kHandForms, "hand form");
   hand.fixed = f.fixed;
   if (l.tokens.size() == 3) {
     const Token& t = l.tokens[2];
@@ -518,12 +507,7 @@ void Parser::handShape(const Line& l) {
            "':fixed' on the thumb form '" + std::string(s.base) +
                "' (expected it on the hand form, e.g. form_index:fixed)");
     }
-    auto thumb = lookup(kThumbForms, t.text);
-    if (!thumb)
-      fail(l, t,
-           "unknown thumb form '" + std::string(t.text) + "' (expected " +
-               alternatives(kThumbForms) + ")");
-    hand.thumb = *thumb;
+    hand.thumb = tokenValue(l, t, t.text, kThumbForms, "thumb form");
   }
   b.hand = hand;
 }
