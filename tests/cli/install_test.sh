@@ -33,8 +33,9 @@ for f in lexicon/functions.xml lexicon/beat.gesture presets.xml agents/default.x
   [[ -f "$DATA/$f" && ! -L "$DATA/$f" ]] && ok || bad "not installed as a file: share/gesturelab/$f"
 done
 
-# --version names the moved data directory and where it was found.
-if "$P/bin/gesturelab" --version >"$T/version" 2>&1; then
+# --version names the moved data directory and where it was found. (Standard output only: under
+# the sanitizers, LeakSanitizer's summary goes to standard error.)
+if "$P/bin/gesturelab" --version >"$T/version" 2>"$T/version.err"; then
   head -1 "$T/version" | grep -q -E '^gesturelab [0-9]+\.[0-9]+\.[0-9]+$' && ok ||
     bad "--version first line: $(head -1 "$T/version")"
   grep -q -x -F "data: $DATA (from the executable's location)" "$T/version" && ok ||
@@ -45,7 +46,7 @@ if "$P/bin/gesturelab" --version >"$T/version" 2>&1; then
   grep -q -E '^  osmesa: (OSMesa: |unavailable)' "$T/version" && grep -q -E '^  egl: (EGL |unavailable)' "$T/version" && ok ||
     bad "--version backend lines: $(cat "$T/version")"
 else
-  bad "--version failed: $(cat "$T/version")"
+  bad "--version failed: $(cat "$T/version" "$T/version.err")"
 fi
 
 # synth of the installed utterance works and equals the build tree's output.
