@@ -16,13 +16,14 @@
 
 #include "render/error.h"
 #include "render/file_io.h"
+#include "render/limits.h"
 
 namespace gesturelab::render {
 
 namespace {
 
 void checkImage(const Image& img, const std::string& what) {
-  if (img.width <= 0 || img.height <= 0) {
+  if (img.width < kMinImageSize || img.height < kMinImageSize) {
     throw RenderError(what + ": image size " + std::to_string(img.width) + "x" +
                       std::to_string(img.height) + " is not positive");
   }
@@ -135,7 +136,7 @@ Image readPng(const std::string& path) {
 
 Image resizeImage(const Image& src, int width, int height) {
   checkImage(src, "resizeImage");
-  if (width < 1 || height < 1) {
+  if (width < kMinImageSize || height < kMinImageSize) {
     throw RenderError("resizeImage: target size " + std::to_string(width) + "x" +
                       std::to_string(height) + " is not positive");
   }
@@ -178,16 +179,17 @@ ContactSheetLayout contactSheetLayout(int count, int still_width, int still_heig
                                       int thumb_width, bool with_captions) {
   if (count < 1) throw RenderError("contact sheet: needs at least one still");
   if (columns < 1) throw RenderError("contact sheet: columns must be >= 1");
-  if (thumb_width < 1) throw RenderError("contact sheet: thumb_width must be >= 1");
-  if (still_width < 1 || still_height < 1) {
+  if (thumb_width < kMinImageSize) throw RenderError("contact sheet: thumb_width must be >= 1");
+  if (still_width < kMinImageSize || still_height < kMinImageSize) {
     throw RenderError("contact sheet: still size must be positive");
   }
   ContactSheetLayout L;
   const int cols = std::min(columns, count);
   const int rows = (count + cols - 1) / cols;
   L.thumb_width = thumb_width;
-  L.thumb_height = std::max(1, static_cast<int>(std::lround(static_cast<double>(thumb_width) *
-                                                            still_height / still_width)));
+  L.thumb_height = std::max(
+      kMinImageSize,
+      static_cast<int>(std::lround(static_cast<double>(thumb_width) * still_height / still_width)));
   const int caption = with_captions ? kContactSheetCaptionHeight : 0;
   const int g = kContactSheetGap;
   L.width = cols * L.thumb_width + (cols + 1) * g;
