@@ -42,7 +42,7 @@ struct AgentProfile {
   double retract_threshold_gain = 0.7;
 
   // §5.3 Repetition: horizon = h0 (1 + rep) seconds.
-  double repetition_h0 = 0.8;
+  double repetition_h0 = 1.0;
 
   double post_stroke_hold = 0.3;   // seconds a stroke end is held when nothing follows soon
   double noise_amplitude = 0.006;  // metres, ADDNOISE on holds

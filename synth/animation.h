@@ -28,6 +28,9 @@ struct AnimatedGesture {
   std::vector<double> stroke_ends;  // seconds; the first is the affiliate's, later ones repetitions
   bool retracts = false;            // the arms go back to rest after this gesture
   bool retract_hand[2]{false, false};  // per hand ([0] right, [1] left): this hand goes to rest
+  // Per hand: how far it goes towards rest, 1 = all the way, less = a partial retraction that
+  // turns into the next preparation (docs/design.md "FLT"); 0 when it does not retract.
+  double retract_fraction[2]{0.0, 0.0};
 };
 
 struct AnimationFrame {

@@ -80,7 +80,8 @@ json animationToJson(const Animation& anim) {
                         {"phases", phases},
                         {"stroke_ends", g.stroke_ends},
                         {"retracts", g.retracts},
-                        {"retract_hands", {g.retract_hand[0], g.retract_hand[1]}}});
+                        {"retract_hands", {g.retract_hand[0], g.retract_hand[1]}},
+                        {"retract_fractions", {g.retract_fraction[0], g.retract_fraction[1]}}});
   }
   j["gestures"] = gestures;
 
@@ -153,6 +154,11 @@ Animation animationFromJson(const json& j, const std::string& file) {
         for (int s = 0; s < 2; ++s)
           ag.retract_hand[s] = ag.retracts && (ag.hands == Handedness::Both ||
                                                (s == 0) == (ag.hands == Handedness::Right));
+      }
+      for (int s = 0; s < 2; ++s) {
+        ag.retract_fraction[s] = g.contains("retract_fractions")
+                                     ? g["retract_fractions"].at(s).get<double>()
+                                     : (ag.retract_hand[s] ? 1.0 : 0.0);
       }
       a.gestures.push_back(std::move(ag));
     }

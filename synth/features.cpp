@@ -180,6 +180,24 @@ double overshoot(const Animation& anim) {
   return over_n ? over / over_n : 0.0;
 }
 
+// Wrist path length (m) of the repetitions: from the end of each gesture's first stroke to the
+// end of its last, over the hands it uses (a gesture without repetitions adds nothing).
+double repetitionTravel(const Animation& anim) {
+  const int n = static_cast<int>(anim.frames.size());
+  double travel = 0;
+  for (const AnimatedGesture& g : anim.gestures) {
+    if (g.stroke_ends.size() < 2) continue;
+    const int k0 = std::max(0, static_cast<int>(std::ceil(g.stroke_ends.front() * anim.fps)));
+    const int k1 = std::min(n - 1, static_cast<int>(std::floor(g.stroke_ends.back() * anim.fps)));
+    for (int s = 0; s < 2; ++s) {
+      if (!usesHand(g.hands, s)) continue;
+      for (int k = k0 + 1; k <= k1; ++k)
+        travel += glm::length(anim.frames[k].wrist[s] - anim.frames[k - 1].wrist[s]);
+    }
+  }
+  return travel;
+}
+
 }  // namespace
 
 MotionFeatures computeFeatures(const Animation& anim) {
@@ -190,12 +208,14 @@ MotionFeatures computeFeatures(const Animation& anim) {
   speedAndJerk(anim, f);
   f.peak_acceleration = strokeAcceleration(anim);
   f.overshoot = overshoot(anim);
+  f.repetition_travel = repetitionTravel(anim);
   return f;
 }
 
 std::vector<std::pair<std::string, double>> featureList(const MotionFeatures& f) {
   return {{"gesture_count", f.gesture_count},
           {"stroke_count", f.stroke_count},
+          {"repetition_travel_m", f.repetition_travel},
           {"retractions", f.retractions},
           {"mean_wrist_distance_m", f.mean_wrist_distance},
           {"elbow_lateral_offset_m", f.elbow_lateral_offset},

@@ -13,6 +13,9 @@ namespace gesturelab::synth {
 struct MotionFeatures {
   int gesture_count = 0;            // gestures performed (OAC)
   int stroke_count = 0;             // strokes incl. repetitions (REP)
+  double repetition_travel = 0;     // m, wrist path length during the repeated strokes (every
+                                    // stroke of a gesture after its first, and the return
+                                    // before it), hands the gesture uses, summed (REP)
   int retractions = 0;              // times a hand returns to rest after a gesture (FLT)
   double mean_wrist_distance = 0;   // m, wrist to solar plexus, mean over gesturing frames (SPC)
   double elbow_lateral_offset = 0;  // m, elbow outwards of its shoulder, same frames (SPC)

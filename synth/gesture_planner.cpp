@@ -1,8 +1,11 @@
 #include "synth/gesture_planner.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <glm/geometric.hpp>
+#include <set>
+#include <string>
 
 namespace gesturelab::synth {
 namespace {
@@ -47,9 +50,11 @@ struct PlanSettings {
 PlanSettings planSettings(const AgentProfile& agent, const Expressivity& expr) {
   // Which gestures are performed is decided on the agent's generic execution (spc = tmp = 0):
   // Spatial and Temporal Extent change how a gesture is performed, not whether it is.
+  // Weak power's slower strokes (docs/design.md "PWR") are left out for the same reason.
   PlanSettings ps{agent, expr, expr};
   ps.nominal.spc = 0.0;
   ps.nominal.tmp = 0.0;
+  ps.nominal.pwr = std::max(0.0, expr.pwr);
   return ps;
 }
 
@@ -163,7 +168,7 @@ std::vector<Repetition> superimposeBeats(std::vector<PlannedGesture>& gestures, 
       }
     }
     if (amplitude == 0) break;
-    superimposed.push_back({b.stroke_end, amplitude});
+    superimposed.push_back({b.stroke_end, repetitionAmplitude(amplitude, ps.expr.rep)});
     gestures.erase(gestures.begin() + i + 1);
   }
   return superimposed;
@@ -183,13 +188,60 @@ double repetitionLimit(const std::vector<PlannedGesture>& gestures, int i, doubl
   return limit;
 }
 
+// English function words (articles, pronouns, prepositions, conjunctions, auxiliaries and
+// modals, with their contractions): their syllables carry no stroke repetition unless the word
+// has a pitch accent (docs/design.md "REP"). Lower case, apostrophes removed.
+bool isFunctionWord(std::string word) {
+  static const std::set<std::string> kWords = {
+      "a",      "an",     "the",    "and",   "or",    "but",   "nor",    "if",       "of",
+      "to",     "in",     "on",     "at",    "for",   "with",  "by",     "from",     "up",
+      "about",  "into",   "over",   "as",    "than",  "so",    "that",   "thats",    "this",
+      "these",  "those",  "what",   "which", "who",   "whom",  "whose",  "whatever", "when",
+      "where",  "why",    "how",    "i",     "im",    "ill",   "ive",    "id",       "me",
+      "my",     "mine",   "myself", "you",   "youre", "youll", "your",   "yours",    "yourself",
+      "he",     "him",    "his",    "she",   "her",   "hers",  "it",     "its",      "we",
+      "us",     "our",    "ours",   "they",  "them",  "their", "theirs", "is",       "am",
+      "are",    "was",    "were",   "be",    "been",  "being", "do",     "does",     "did",
+      "dont",   "doesnt", "didnt",  "have",  "has",   "had",   "will",   "would",    "shall",
+      "should", "can",    "cant",   "could", "may",   "might", "must",   "lets",     "not",
+      "just",   "there",  "then"};
+  std::string w;
+  for (char c : word)
+    if (std::isalpha(static_cast<unsigned char>(c)))
+      w += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return kWords.count(w) > 0;
+}
+
+// Whether a syllable can carry a repeated stroke (docs/design.md "REP"): the stressed syllable
+// of a word with a pitch accent (an emphasis ends on it), or a primary-stressed syllable of a
+// content word. Secondary stress and function words without an accent do not count.
+bool carriesRepetition(const Syllable& syl, const SpeechTiming& speech,
+                       const std::vector<bool>& accented) {
+  if (syl.word < 0 || syl.word >= static_cast<int>(speech.words.size())) return false;
+  const SpokenWord& w = speech.words[syl.word];
+  if (accented[syl.word]) return std::abs(syl.vowel_onset - w.stress_time) < kEps;
+  return syl.stress == 1 && !isFunctionWord(w.text);
+}
+
+// Per word: whether an emphasis ends on it (its pitch accent).
+std::vector<bool> accentedWords(const Apml& apml, const SpeechTiming& speech) {
+  std::vector<bool> accented(speech.words.size(), false);
+  for (const ApmlTag& tag : apml.tags)
+    if (tag.element == "emphasis" && tag.last_word >= 0 &&
+        tag.last_word < static_cast<int>(accented.size()))
+      accented[tag.last_word] = true;
+  return accented;
+}
+
 // Step 3b, stroke expansion (§5.3 Repetition): fills g.repetitions in time order with the
-// superimposed beats and with full repeats whose stroke ends fall on the stressed syllables
-// after the affiliate, up to `limit` (s), as long as each repeat has time to return to the
-// stroke start and leaves every superimposed beat its time.
+// superimposed beats and with repeats whose stroke ends fall on the syllables after the
+// affiliate that carry a repetition (carriesRepetition), up to `limit` (s), each with the
+// largest amplitude of kRepeatAmplitudes whose return and stroke fit in the time since the last
+// stroke end (then scaled by repetitionAmplitude), leaving every superimposed beat its time.
 void expandStroke(PlannedGesture& g, const std::vector<Repetition>& superimposed, double limit,
-                  const SpeechTiming& speech, const PlanSettings& ps) {
-  // A full repeat on another stressed syllable must leave each superimposed beat its time.
+                  const SpeechTiming& speech, const std::vector<bool>& accented,
+                  const PlanSettings& ps) {
+  // A repeat on another stressed syllable must leave each superimposed beat its time.
   auto blocksSuperimposed = [&](double t) {
     for (const Repetition& b : superimposed)
       if (b.t > t + kEps && !repeatFits(g, b.t, t, b.amplitude, ps, true)) return true;
@@ -204,11 +256,20 @@ void expandStroke(PlannedGesture& g, const std::vector<Repetition>& superimposed
       last = superimposed[next_beat++].t;
       continue;
     }
-    if (syl.stress < 1 || syl.word == g.affiliate_word) continue;
+    if (!carriesRepetition(syl, speech, accented) || syl.word == g.affiliate_word) continue;
     if (t <= g.stroke_end + kEps) continue;
     if (t > limit + kEps) break;
-    if (!repeatFits(g, t, last, 1.0, ps, false) || blocksSuperimposed(t)) continue;
-    g.repetitions.push_back({t, 1.0});
+    if (blocksSuperimposed(t)) continue;
+    // The largest amplitude whose return and stroke fit (the whole stroke when there is time).
+    double fit = 0;
+    for (double f : kRepeatAmplitudes) {
+      if (repeatFits(g, t, last, f, ps, false)) {
+        fit = f;
+        break;
+      }
+    }
+    if (fit == 0) continue;
+    g.repetitions.push_back({t, repetitionAmplitude(fit, ps.expr.rep)});
     last = t;
   }
   for (; next_beat < superimposed.size(); ++next_beat)
@@ -217,29 +278,50 @@ void expandStroke(PlannedGesture& g, const std::vector<Repetition>& superimposed
 
 // Step 4, rest phases with the Fluidity threshold (§5.3): after a gesture a hand retracts to
 // rest only if the pause before its next gesture reaches the threshold and leaves time to get
-// there; below it, the hold flows straight into the next preparation. After the last gesture of
-// a hand it always retracts. `rest_target`: the wrist's rest position per hand, world, metres.
-void scheduleRests(GesturePlan& plan, const glm::dvec3 (&rest_target)[2], const PlanSettings& ps) {
+// there; below it, the hold flows straight into the next preparation — except at low fluidity
+// (flt < 0, docs/design.md "FLT"), where the hand heads towards rest as far as the time allows
+// and turns into the next preparation from there (a partial retraction), if that is at least
+// partialRetractionMinimum(flt) of the way. After the last gesture of a hand it always retracts.
+// `rest_pose`: the rest key pose per hand.
+void scheduleRests(GesturePlan& plan, const KeyPose (&rest_pose)[2], const PlanSettings& ps) {
   const AgentProfile& agent = ps.agent;
+  const double b = fittsB(agent, ps.expr.tmp);
+  const double min_fraction = partialRetractionMinimum(ps.expr.flt);
   for (int i = 0; i < static_cast<int>(plan.gestures.size()); ++i) {
     PlannedGesture& g = plan.gestures[i];
     const double last_end = g.repetitions.empty() ? g.stroke_end : g.repetitions.back().t;
     for (int s = 0; s < 2; ++s) {
       g.retract[s] = true;
+      g.retract_fraction[s] = 1.0;
       if (!g.uses[s]) continue;
       const int j = nextOnHand(plan.gestures, i, s);
       if (j < 0) continue;
       const GestureKeys& k = g.keys[s];
-      const double hold_end = last_end + agent.post_stroke_hold;
-      const double to_rest = fittsTime(agent, fittsB(agent, ps.expr.tmp),
-                                       glm::length(k.frames.back().target - rest_target[s]));
+      const glm::dvec3& rest = rest_pose[s].target;
+      const double hold_end = last_end + postStrokeHold(agent, ps.expr.flt);
+      const double to_rest = transitionStretch(ps.expr.flt) *
+                             fittsTime(agent, b, glm::length(k.frames.back().target - rest));
       // Latest time the hand must leave for gesture j: its stroke start minus a preparation
       // from rest.
       const PlannedGesture& n = plan.gestures[j];
-      const double must_leave_by = n.stroke_end - n.stroke_duration -
-                                   preparationDuration(n.keys[s], rest_target[s], agent, ps.expr);
+      const double stroke_start = n.stroke_end - n.stroke_duration;
+      const double must_leave_by =
+          stroke_start - preparationDuration(n.keys[s], rest, agent, ps.expr);
       const double pause = must_leave_by - hold_end;
       g.retract[s] = pause >= plan.retract_threshold && pause >= to_rest;
+      if (g.retract[s] || min_fraction >= 1.0) continue;
+      // Partial retraction: the largest fraction, in steps of 0.05, whose movement towards rest
+      // and on to the next gesture's first key fits before that gesture's stroke start.
+      const glm::dvec3& held = k.frames[firstRetraction(k) - 1].target;
+      const glm::dvec3& next_first = n.keys[s].frames.front().target;
+      for (double r = 0.95; r >= min_fraction - 1e-9; r -= 0.05) {
+        const glm::dvec3 via = held + r * (rest - held);
+        if (hold_end + viaTiming(agent, b, held, via, next_first).second <= stroke_start) {
+          g.retract[s] = true;
+          g.retract_fraction[s] = r;
+          break;
+        }
+      }
     }
   }
 }
@@ -271,19 +353,20 @@ GesturePlan planGestures(const Apml& apml, const SpeechTiming& speech, const Lex
   plan.retract_threshold = retractThreshold(agent, expr.flt);
   plan.horizon = repetitionHorizon(agent, expr.rep);
   plan.gestures = selectByHandAvailability(matchCandidates(apml, speech, lexicon, ps));
-  const glm::dvec3 rest_target[2] = {
-      concretize(lexicon.rest(), Side::Right, agent, expr, true).frames.at(0).target,
-      concretize(lexicon.rest(), Side::Left, agent, expr, true).frames.at(0).target};
+  const KeyPose rest_pose[2] = {
+      concretize(lexicon.rest(), Side::Right, agent, expr, true).frames.at(0),
+      concretize(lexicon.rest(), Side::Left, agent, expr, true).frames.at(0)};
   // Step 3, repetition by stroke expansion (§5.3), gesture by gesture.
   if (plan.horizon > 0.0) {
+    const std::vector<bool> accented = accentedWords(apml, speech);
     for (int i = 0; i < static_cast<int>(plan.gestures.size()); ++i) {
       const std::vector<Repetition> superimposed =
           superimposeBeats(plan.gestures, i, plan.horizon, ps);
       const double limit = repetitionLimit(plan.gestures, i, plan.horizon);
-      expandStroke(plan.gestures[i], superimposed, limit, speech, ps);
+      expandStroke(plan.gestures[i], superimposed, limit, speech, accented, ps);
     }
   }
-  scheduleRests(plan, rest_target, ps);
+  scheduleRests(plan, rest_pose, ps);
   return plan;
 }
 

@@ -25,9 +25,58 @@ double ease(double u) { return u * u * (3.0 - 2.0 * u); }
 struct HandTrack {
   TcbSpline spline;
   std::vector<double> times;
+  std::vector<std::pair<double, double>> strokes;  // [start, end] of each stroke, seconds
 };
 
+// The strokes of a track: from each stroke-start key to the next stroke-end key.
+std::vector<std::pair<double, double>> strokeSpans(const std::vector<TimedKey>& track) {
+  std::vector<std::pair<double, double>> spans;
+  double start = -1;
+  for (const TimedKey& k : track) {
+    if (k.pose.type == FrameType::StrokeStart) start = k.t;
+    if (k.pose.type == FrameType::StrokeEnd && start >= 0 && k.t > start) {
+      spans.emplace_back(start, k.t);
+      start = -1;
+    }
+  }
+  return spans;
+}
+
+// The spline time for time t (s): inside a stroke, re-timed by powerProfile over the whole
+// stroke (docs/design.md "PWR"); elsewhere t itself.
+double powerTime(const HandTrack& track, double t, double a) {
+  if (a == 0.0) return t;
+  for (const auto& [t0, t1] : track.strokes) {
+    if (t > t0 && t < t1) return t0 + (t1 - t0) * powerProfile((t - t0) / (t1 - t0), a);
+  }
+  return t;
+}
+
+// The wrist target of hand track `track` at time t (s): the spline at the power-re-timed time,
+// and for flt > 0 its average under a Gaussian window of standard deviation fluidSmoothing(flt)
+// centred on t (docs/design.md "FLT"), by quadrature over +-2.5 sigma; within 3 sigma of a
+// stroke end the window shrinks to a third of the distance to it.
+glm::dvec3 wristTarget(const HandTrack& track, double t, double profile, double sigma) {
+  // The window narrows to nothing at each stroke end, so that the wrist still passes through the
+  // stroke-end pose on the accent (docs/design.md "Stroke sync").
+  for (const auto& stroke : track.strokes)
+    sigma = std::min(sigma, std::abs(t - stroke.second) / 3.0);
+  if (sigma <= 0.0) return track.spline.eval(powerTime(track, t, profile));
+  constexpr int kTaps = 8;  // on each side
+  glm::dvec3 sum(0.0);
+  double weights = 0;
+  for (int k = -kTaps; k <= kTaps; ++k) {
+    const double x = 2.5 * k / kTaps;  // in sigmas
+    const double w = std::exp(-0.5 * x * x);
+    sum += w * track.spline.eval(powerTime(track, t + x * sigma, profile));
+    weights += w;
+  }
+  return sum / weights;
+}
+
 }  // namespace
+
+double fluidSmoothing(double flt) { return kFluidSmoothing * std::max(0.0, flt); }
 
 WristTcb wristTcb(const Expressivity& expr, FrameType key_type) {
   WristTcb p;
@@ -39,7 +88,7 @@ WristTcb wristTcb(const Expressivity& expr, FrameType key_type) {
     // slack spline makes the stroke speed up into its end, the opposite of a weak movement.
     // Bias with KB's sign convention (b > 0 overshoots): bias = -pwr, so that powerful strokes
     // overshoot less and weak ones more.
-    p.tension = std::max(expr.pwr, 0.0);
+    p.tension = expr.pwr >= 0.0 ? expr.pwr : kWeakTension * expr.pwr;
     p.bias = -expr.pwr;
   }
   return p;
@@ -96,6 +145,7 @@ std::vector<AnimationFrame> interpolate(const MotorPlan& plan, const Skeleton& s
 
   // §5.3 Fluidity and Power on the wrist position spline (wristTcb) and its timing (powerProfile).
   const double profile = powerProfileAmount(expr.pwr);
+  const double smoothing = fluidSmoothing(expr.flt);
   HandTrack tracks[2];
   for (int s = 0; s < 2; ++s) {
     std::vector<TcbKey> keys;
@@ -109,6 +159,7 @@ std::vector<AnimationFrame> interpolate(const MotorPlan& plan, const Skeleton& s
       tracks[s].times.push_back(k.t);
     }
     tracks[s].spline = TcbSpline(std::move(keys));
+    tracks[s].strokes = strokeSpans(plan.track[s]);
   }
 
   const int count = static_cast<int>(std::ceil(duration * fps - 1e-9));
@@ -132,8 +183,7 @@ std::vector<AnimationFrame> interpolate(const MotorPlan& plan, const Skeleton& s
       const double e = ease(u);
       const KeyPose& a = track[i].pose;
       const KeyPose& b = track[j].pose;
-      const double tw = span > 0 ? times[i] + span * powerProfile(u, profile) : t;
-      glm::dvec3 target = tracks[s].spline.eval(tw);
+      glm::dvec3 target = wristTarget(tracks[s], t, profile, smoothing);
       if (track[i].noisy_segment && j != i) {
         target += holdNoise(t, u, agent.noise_amplitude, agent.noise_frequency,
                             seed * 0x100000001B3ull + static_cast<std::uint64_t>(s * 7919 + i));

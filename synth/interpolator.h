@@ -24,20 +24,31 @@ namespace gesturelab::synth {
 //  - at stroke-end keys, tension = max(pwr, 0) and bias = -pwr: tension 1 stops the wrist exactly
 //    on the stroke end, and KB's bias > 0 is overshoot, so the sign makes power reduce overshoot
 //    as §5.3 says; other keys keep tension = bias = 0.
+inline constexpr double kWeakTension = 0.75;  // stroke-end tension = kWeakTension * pwr, pwr < 0
 struct WristTcb {
   double tension = 0, continuity = 0, bias = 0;
 };
 WristTcb wristTcb(const Expressivity& expr, FrameType key_type);
 
 // Power's velocity profile (§5.3 "higher acceleration and deceleration magnitudes", §5.4 "rapid
-// acceleration and deceleration between gesture phases"): every movement segment's spline
-// parameter u in [0,1] is re-timed as w(u) = u - a sin(2 pi u) / (2 pi): slower near the keys,
-// faster between them. a = 0.8 max(0, pwr): 0 (the spline's own timing) for pwr <= 0, up to 0.8
-// (strong: sharp acceleration and deceleration); weak power acts through the stroke-end bias
-// (overshoot) and the hand shape only — a < 0 would raise the peak acceleration too. w(0) = 0,
-// w(1) = 1, w' > 0 for a < 1; every segment uses the same a, so the velocity stays continuous
-// across keys; the path itself (and so the overshoot) is unchanged.
+// acceleration and deceleration between gesture phases"): the time u in [0,1] through a whole
+// stroke (stroke-start key to stroke-end key, pass-through keys inside it included) is re-timed as
+// w(u) = u - a sin(2 pi u) / (2 pi): slow out of the stroke start, fast in its middle, braking
+// into its end. a = 0.8 max(0, pwr): 0 (the spline's own timing) for pwr <= 0, up to 0.8
+// (strong). Weak power has kinematics of its own elsewhere: slower strokes (strokeFittsB), more
+// overshoot (the bias) and a relaxed hand (docs/design.md "PWR"); a < 0 would raise the peak
+// acceleration. w(0) = 0, w(1) = 1, w' > 0 for a < 1; preparation, holds and retractions keep
+// the spline's timing; the path itself is unchanged.
 double powerProfileAmount(double pwr);
+
+// High fluidity (docs/design.md "FLT"): the wrist path is smoothed in time, each frame's target
+// being the Gaussian-weighted mean of the spline over a window of standard deviation
+// fluidSmoothing(flt) = kFluidSmoothing * max(0, flt) seconds around it, narrowing to nothing
+// at each stroke end (the wrist still meets the stroke-end pose on the accent). Zero-phase
+// (symmetric), so the timing is kept; corners and stops are rounded (coarticulation) and the
+// jerk falls.
+inline constexpr double kFluidSmoothing = 0.08;  // s, sigma at flt = 1
+double fluidSmoothing(double flt);
 double powerProfile(double u, double a);
 
 // Frames k = 0 .. ceil(duration * fps) - 1 at t = k / fps.

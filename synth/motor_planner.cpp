@@ -132,14 +132,6 @@ void repeatStrokes(std::vector<TimedKey>& track, const GestureKeys& k,
   }
 }
 
-// The index of the first retraction frame after the stroke end, or frames.size() if none.
-int firstRetraction(const GestureKeys& k) {
-  const int last_frame = static_cast<int>(k.frames.size()) - 1;
-  for (int f = k.stroke_end + 1; f <= last_frame; ++f)
-    if (k.frames[f].type == FrameType::Retraction) return f;
-  return last_frame + 1;
-}
-
 // When the post-stroke hold of gesture i on hand s ends (s): the hold time after the last stroke
 // end last_se, or earlier when the arm does not retract and the next gesture on this hand must
 // leave before that (from the held pose, frame first_retraction - 1).
@@ -147,7 +139,7 @@ double holdEnd(const GesturePlan& plan, int i, int s, double last_se, int first_
                const MotorTiming& mt) {
   const PlannedGesture& g = plan.gestures[i];
   const GestureKeys& k = g.keys[s];
-  double hold_end = last_se + mt.agent.post_stroke_hold;
+  double hold_end = last_se + postStrokeHold(mt.agent, mt.expr.flt);
   int next = -1;
   for (int j = i + 1; j < static_cast<int>(plan.gestures.size()) && next < 0; ++j)
     if (plan.gestures[j].uses[s]) next = j;
@@ -190,15 +182,35 @@ void retractToRest(std::vector<TimedKey>& track, const GestureKeys& k, int first
                    const KeyPose& rest_pose, const MotorTiming& mt,
                    std::vector<PhaseSpan>& phases) {
   const double t0 = track.back().t;
+  const double stretch = transitionStretch(mt.expr.flt);
   double t = t0;
   glm::dvec3 p = track.back().pose.target;
   for (int f = first_retraction; f < static_cast<int>(k.frames.size()); ++f) {
-    t += fittsTime(mt.agent, mt.b, glm::length(k.frames[f].target - p));
+    t += stretch * fittsTime(mt.agent, mt.b, glm::length(k.frames[f].target - p));
     p = k.frames[f].target;
     t = pushKey(track, t, k.frames[f]);
   }
-  t += fittsTime(mt.agent, mt.b, glm::length(rest_pose.target - p));
+  t += stretch * fittsTime(mt.agent, mt.b, glm::length(rest_pose.target - p));
   t = pushKey(track, t, rest_pose);
+  phases.push_back({FrameType::Retraction, t0, t});
+}
+
+// A partial retraction (docs/design.md "FLT"): from the held pose the fraction
+// g.retract_fraction[s] of the way towards rest, timed as the first part of one movement that
+// goes on into the next gesture's preparation on this hand (which starts from there).
+void retractPartly(const GesturePlan& plan, int i, int s, int first_retraction,
+                   const KeyPose& rest_pose, const MotorTiming& mt, std::vector<TimedKey>& track,
+                   std::vector<PhaseSpan>& phases) {
+  const PlannedGesture& g = plan.gestures[i];
+  const KeyPose via =
+      towardsRest(g.keys[s].frames[first_retraction - 1], rest_pose, g.retract_fraction[s]);
+  const GestureKeys* next = nullptr;
+  for (int j = i + 1; j < static_cast<int>(plan.gestures.size()) && next == nullptr; ++j)
+    if (plan.gestures[j].uses[s]) next = &plan.gestures[j].keys[s];
+  const double t0 = track.back().t;
+  const glm::dvec3 to = next != nullptr ? next->frames.front().target : rest_pose.target;
+  const double t = pushKey(
+      track, t0 + viaTiming(mt.agent, mt.b, track.back().pose.target, via.target, to).first, via);
   phases.push_back({FrameType::Retraction, t0, t});
 }
 
@@ -209,7 +221,7 @@ MotorPlan buildMotorPlan(const GesturePlan& plan, const GesturePrototype& rest,
   MotorPlan mp;
   MotorTiming mt{agent, expr};
   mt.b = fittsB(agent, expr.tmp);
-  mt.b_stroke = mt.b * agent.stroke_speedup;
+  mt.b_stroke = strokeFittsB(agent, expr);
   KeyPose rest_pose[2];
   for (int s = 0; s < 2; ++s) {
     rest_pose[s] = concretize(rest, kSides[s], agent, expr, true).frames.at(0);
@@ -227,16 +239,29 @@ MotorPlan buildMotorPlan(const GesturePlan& plan, const GesturePrototype& rest,
       std::vector<TimedKey>& track = mp.track[s];
       const GestureKeys& k = g.keys[s];
       std::vector<PhaseSpan> phases;
-      prepare(track, k, t_ss, mt, phases);
+      // A stroke slower than the generic one (tmp < 0, weak power) starts no earlier than the
+      // preparation from the hand's last key can reach it in its own time: it is shortened,
+      // down to the generic stroke duration, rather than rushing the preparation.
+      const double reachable =
+          track.back().t + preparationDuration(k, track.back().pose.target, agent, expr);
+      const double t_ss_hand =
+          std::max(t_ss, std::min(reachable, g.stroke_end - g.nominal_stroke_duration));
+      prepare(track, k, t_ss_hand, mt, phases);
       strike(track, k, g.stroke_end, mt, phases);
       repeatStrokes(track, k, g.repetitions, mt, phases);
       const int first_retraction = firstRetraction(k);
       const double hold_end = holdEnd(plan, i, s, last_se, first_retraction, mt);
       holdAfterStroke(track, k, last_se, hold_end, g.retract[s], first_retraction, mt, phases);
-      if (g.retract[s]) {
+      if (g.retract[s] && g.retract_fraction[s] < 1.0) {
+        retractPartly(plan, i, s, first_retraction, rest_pose[s], mt, track, phases);
+        ag.retracts = true;
+        ag.retract_hand[s] = true;
+        ag.retract_fraction[s] = g.retract_fraction[s];
+      } else if (g.retract[s]) {
         retractToRest(track, k, first_retraction, rest_pose[s], mt, phases);
         ag.retracts = true;
         ag.retract_hand[s] = true;
+        ag.retract_fraction[s] = 1.0;
       }
       if (!phases_done) {
         ag.phases = std::move(phases);

@@ -27,8 +27,11 @@ GestureKeys concretize(const GesturePrototype& proto, Side side, const AgentProf
                        const Expressivity& expr, bool rest) {
   GestureKeys keys;
   const FingerCurl fist = fingerCurl(HandSpec{HandForm::Fist, ThumbForm::Default, false});
-  // docs/design.md PWR: the fist blend weight is max(0, pwr) for hand shapes not marked :fixed.
+  // docs/design.md PWR: hand shapes not marked :fixed blend towards a fist with weight
+  // max(0, pwr), and towards the relaxed hand kRelaxedCurl with weight max(0, -pwr), their
+  // fingers tilting kWeakWristDrop * max(0, -pwr) radians towards the floor (a dropped wrist).
   const double fist_weight = rest ? 0.0 : std::max(0.0, expr.pwr);
+  const double relax_weight = rest ? 0.0 : std::max(0.0, -expr.pwr);
   for (const KeyFrame& f : proto.frames) {
     const HandPose& hp = poseFor(f, side, proto);
     KeyPose k;
@@ -37,11 +40,29 @@ GestureKeys concretize(const GesturePrototype& proto, Side side, const AgentProf
                            agent.body);
     const double theta = hp.swivel.value_or(agent.default_swivel);
     k.swivel = rest ? theta : spcSwivel(theta, expr.spc);  // §5.3, MotorPlanner stage
-    k.orientation = glm::quat_cast(handOrientation(
-        side, directionVector(hp.wrist.finger_base, side), directionVector(hp.wrist.palm, side)));
+    glm::dvec3 finger_dir = directionVector(hp.wrist.finger_base, side);
+    glm::dvec3 palm = directionVector(hp.wrist.palm, side);
+    if (!hp.hand.fixed && relax_weight > 0.0) {
+      const glm::dvec3 down(0.0, -1.0, 0.0);
+      const glm::dvec3 axis = glm::cross(finger_dir, down);
+      const double len = glm::length(axis);
+      if (len > 1e-9) {
+        // Rotate towards the floor, never past it.
+        const double angle =
+            std::min(kWeakWristDrop * relax_weight, std::acos(glm::dot(finger_dir, down)));
+        const glm::dquat drop = glm::angleAxis(angle, axis / len);
+        finger_dir = drop * finger_dir;
+        palm = drop * palm;
+      }
+    }
+    k.orientation = glm::quat_cast(handOrientation(side, finger_dir, palm));
     k.curl = fingerCurl(hp.hand);
-    if (!hp.hand.fixed)
-      for (int i = 0; i < 5; ++i) k.curl[i] += fist_weight * (fist[i] - k.curl[i]);
+    if (!hp.hand.fixed) {
+      for (int i = 0; i < 5; ++i) {
+        k.curl[i] += fist_weight * (fist[i] - k.curl[i]);
+        k.curl[i] += relax_weight * (kRelaxedCurl[i] - k.curl[i]);
+      }
+    }
     k.noise = hp.add_noise;
     keys.frames.push_back(k);
   }
@@ -52,6 +73,46 @@ GestureKeys concretize(const GesturePrototype& proto, Side side, const AgentProf
     keys.stroke_end = proto.strokeEnd();
   }
   return keys;
+}
+
+double postStrokeHold(const AgentProfile& agent, double flt) {
+  return agent.post_stroke_hold * (1.0 + 0.5 * std::min(flt, 0.0));
+}
+
+double transitionStretch(double flt) {
+  return 1.0 + (flt > 0.0 ? kFluidTransitionStretch : kAbruptTransitionShrink) * flt;
+}
+
+double partialRetractionMinimum(double flt) { return flt < 0.0 ? 1.0 + 0.75 * flt : 1.0; }
+
+int firstRetraction(const GestureKeys& k) {
+  const int last_frame = static_cast<int>(k.frames.size()) - 1;
+  for (int f = k.stroke_end + 1; f <= last_frame; ++f)
+    if (k.frames[f].type == FrameType::Retraction) return f;
+  return last_frame + 1;
+}
+
+KeyPose towardsRest(const KeyPose& held, const KeyPose& rest, double r) {
+  KeyPose k = held;
+  k.type = FrameType::Retraction;
+  k.target = held.target + r * (rest.target - held.target);
+  k.swivel = held.swivel + r * (rest.swivel - held.swivel);
+  k.orientation = glm::slerp(held.orientation, rest.orientation, r);
+  for (int i = 0; i < 5; ++i) k.curl[i] = held.curl[i] + r * (rest.curl[i] - held.curl[i]);
+  k.noise = false;
+  return k;
+}
+
+std::pair<double, double> viaTiming(const AgentProfile& agent, double b, const glm::dvec3& from,
+                                    const glm::dvec3& via, const glm::dvec3& to) {
+  const double first = glm::length(via - from), second = glm::length(to - via);
+  const double total = fittsTime(agent, b, first + second);
+  return {first + second > 0 ? total * first / (first + second) : 0.0, total};
+}
+
+double repetitionAmplitude(double fit, double rep) {
+  const double a0 = fit * (0.75 + 0.25 * std::min(rep, 0.0));
+  return a0 + std::max(rep, 0.0) * (1.0 - a0);
 }
 
 double fittsB(const AgentProfile& agent, double tmp) {
@@ -65,8 +126,13 @@ double fittsTime(const AgentProfile& agent, double b, double distance_m) {
   return agent.fitts_a + b * std::log2(distance_m * 100.0 + 1.0);
 }
 
+double strokeFittsB(const AgentProfile& agent, const Expressivity& expr) {
+  return fittsB(agent, expr.tmp) * agent.stroke_speedup *
+         (1.0 + kWeakStrokeSlowdown * std::max(0.0, -expr.pwr));
+}
+
 double strokeDuration(const GestureKeys& g, const AgentProfile& agent, const Expressivity& expr) {
-  const double b = fittsB(agent, expr.tmp) * agent.stroke_speedup;
+  const double b = strokeFittsB(agent, expr);
   double t = 0;
   for (int i = g.stroke_begin; i < g.stroke_end; ++i)
     t += fittsTime(agent, b, glm::length(g.frames[i + 1].target - g.frames[i].target));
@@ -82,7 +148,7 @@ double preparationDuration(const GestureKeys& g, const glm::dvec3& from, const A
     t += fittsTime(agent, b, glm::length(g.frames[i].target - p));
     p = g.frames[i].target;
   }
-  return t;
+  return t * transitionStretch(expr.flt);
 }
 
 RepeatTiming repeatTiming(const GestureKeys& g, double amplitude, const AgentProfile& agent,
@@ -92,8 +158,8 @@ RepeatTiming repeatTiming(const GestureKeys& g, double amplitude, const AgentPro
   if (amplitude >= 1.0) return {strokeDuration(g, agent, expr), fittsTime(agent, b, chord)};
   // A partial repeat is a beat: its return belongs to it and is as quick as the stroke.
   const double d = amplitude * chord;
-  return {fittsTime(agent, b * agent.stroke_speedup, d),
-          fittsTime(agent, b * agent.stroke_speedup, d)};
+  const double b_stroke = strokeFittsB(agent, expr);
+  return {fittsTime(agent, b_stroke, d), fittsTime(agent, b_stroke, d)};
 }
 
 }  // namespace gesturelab::synth

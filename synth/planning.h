@@ -19,13 +19,44 @@ namespace gesturelab::synth {
 inline constexpr double kMinHold = 0.08;         // s: a stroke end is held at least this long
 inline constexpr double kMinPreparation = 0.12;  // s: the shortest preparation we accept
 
+// docs/design.md "PWR", weak power (pwr < 0), each scaled by -pwr:
+// the stroke segments' Fitts slope grows by this fraction (a weak stroke takes longer, so its
+// peak acceleration is lower; the stroke end stays on the accent);
+inline constexpr double kWeakStrokeSlowdown = 0.4;
+// non-fixed hand shapes blend towards this relaxed hand (thumb .. little finger: slightly
+// curled, more towards the little finger);
+inline constexpr std::array<double, 5> kRelaxedCurl = {0.25, 0.35, 0.45, 0.5, 0.55};
+// and the fingers of a non-fixed hand tilt this far (radians) towards the floor (the wrist drops).
+inline constexpr double kWeakWristDrop = 0.35;
+
 // The amplitudes tried, largest first, for a beat superimposed on the previous gesture's hold
 // as a repetition of its stroke (§5.1, §5.3): the first that fits in time is used (1 = the whole
 // stroke again; see repeatTiming for what a smaller one does).
 inline constexpr std::array<double, 5> kRepeatAmplitudes = {1.0, 0.6, 0.4, 0.25, 0.15};
 
+// docs/design.md "REP": the amplitude of a repetition whose timing allows `fit` (the largest of
+// kRepeatAmplitudes that fits for a superimposed beat, 1 for a repeat on a later stressed
+// syllable): a0 = fit (0.75 + 0.25 min(rep, 0)) — lower settings shorten the repeats — raised
+// for rep > 0 towards the whole stroke, a0 + rep (1 - a0): at rep = 1 every repetition is the
+// whole stroke again, squeezed by the MotorPlanner into the time there is (a faster repeat).
+double repetitionAmplitude(double fit, double rep);
+
 // The hands in track order: [0] right, [1] left.
 inline constexpr Side kSides[2] = {Side::Right, Side::Left};
+
+// docs/design.md "FLT", low fluidity (flt < 0): the post-stroke hold is shortened, and between
+// two gestures a hand that has no time to go all the way back to rest heads towards it and turns
+// into the next preparation (a partial retraction), as long as it gets at least the fraction
+// partialRetractionMinimum(flt) of the way there.
+double postStrokeHold(const AgentProfile& agent, double flt);  // s
+// docs/design.md "FLT": preparations and retractions take transitionStretch(flt) times their
+// Fitts time, 1 + kFluidTransitionStretch * flt for flt > 0 (they start earlier and end later,
+// overlapping the rest or hold beside them: slow, flowing transitions) and
+// 1 + kAbruptTransitionShrink * flt for flt < 0 (sudden ones); the strokes keep theirs.
+inline constexpr double kFluidTransitionStretch = 0.6;
+inline constexpr double kAbruptTransitionShrink = 0.3;
+double transitionStretch(double flt);
+double partialRetractionMinimum(double flt);  // 1 for flt >= 0 (none)
 
 // One hand's key pose, concrete.
 struct KeyPose {
@@ -43,6 +74,20 @@ struct GestureKeys {
   int stroke_begin = 0, stroke_end = 0;  // indices into frames
 };
 
+// The index of the first retraction frame after the stroke end, or frames.size() if none; the
+// frame before it is the pose held after the stroke.
+int firstRetraction(const GestureKeys& k);
+
+// The pose a partial retraction turns at: the fraction r of the way from `held` to `rest`
+// (target, swivel, orientation and hand shape alike), typed Retraction.
+KeyPose towardsRest(const KeyPose& held, const KeyPose& rest, double r);
+
+// The time (s) of a partial retraction from `from` to `via` that turns into a preparation
+// towards `to`: the whole path is one movement, timed by Fitts on its length with slope b; the
+// first return value is the time to reach `via`, the second the whole movement's.
+std::pair<double, double> viaTiming(const AgentProfile& agent, double b, const glm::dvec3& from,
+                                    const glm::dvec3& via, const glm::dvec3& to);
+
 // `rest` selects the unscaled rest-pose behaviour (no spc, no power).
 GestureKeys concretize(const GesturePrototype& proto, Side side, const AgentProfile& agent,
                        const Expressivity& expr, bool rest = false);
@@ -51,11 +96,14 @@ GestureKeys concretize(const GesturePrototype& proto, Side side, const AgentProf
 // b = (1 - tmp_gain * tmp) * b0, so that positive tmp is faster.
 double fittsB(const AgentProfile& agent, double tmp);
 double fittsTime(const AgentProfile& agent, double b, double distance_m);
+// The slope of stroke segments: fittsB times the agent's stroke speed-up (the stroke accent),
+// times 1 + kWeakStrokeSlowdown * max(0, -pwr) (docs/design.md "PWR": weak strokes are slower).
+double strokeFittsB(const AgentProfile& agent, const Expressivity& expr);
 
 // Durations of the phases of a concretized gesture, seconds.
-// Stroke: sum over the stroke's key segments with b * stroke_speedup (only the stroke is sped
-// up by the stroke accent). Preparation: from `from` to the first frame, then the pre-stroke
-// frames, with plain b.
+// Stroke: sum over the stroke's key segments with strokeFittsB (only the stroke is sped up by the
+// stroke accent). Preparation: from `from` to the first frame, then the pre-stroke
+// frames, with plain b, times transitionStretch(flt).
 double strokeDuration(const GestureKeys& g, const AgentProfile& agent, const Expressivity& expr);
 double preparationDuration(const GestureKeys& g, const glm::dvec3& from, const AgentProfile& agent,
                            const Expressivity& expr);
@@ -87,9 +135,12 @@ struct PlannedGesture {
   std::vector<Repetition> repetitions;      // later strokes (stroke expansion), in time order
   std::array<bool, 2> uses{false, false};   // [0] right, [1] left
   std::array<bool, 2> retract{true, true};  // per hand: retract to rest after this gesture
-  std::array<GestureKeys, 2> keys;          // concretized per hand (empty if unused)
-  double stroke_duration = 0;               // seconds (Fitts, with this setting's tmp and spc)
-  double nominal_stroke_duration = 0;       // seconds, with spc = tmp = 0 (used for selection)
+  // Per hand, when it retracts: how far towards rest, 1 = all the way, less = a partial
+  // retraction that turns into the next gesture's preparation (docs/design.md "FLT").
+  std::array<double, 2> retract_fraction{1.0, 1.0};
+  std::array<GestureKeys, 2> keys;     // concretized per hand (empty if unused)
+  double stroke_duration = 0;          // seconds (Fitts, with this setting's tmp and spc)
+  double nominal_stroke_duration = 0;  // seconds, with spc = tmp = 0 (used for selection)
 };
 
 // The GesturePlanner's output, the MotorPlanner's input.

@@ -27,6 +27,7 @@ add_executable(synth_tests
   synth/planner_test.cpp
   synth/sync_test.cpp
   synth/manipulation_test.cpp
+  synth/paper_examples_test.cpp
   synth/json_test.cpp
 )
 target_link_libraries(synth_tests PRIVATE gesturelab::synth GTest::gtest_main GTest::gmock gesturelab::options)

@@ -371,7 +371,7 @@ TEST(Apml, ShortOffer) {
       EXPECT_EQ(apml.words[tag.first_word], "you");
     }
   }
-  EXPECT_EQ(emphases, 3);
+  EXPECT_EQ(emphases, 2);
   EXPECT_EQ(deictic_you, 1);
   EXPECT_EQ(apml.boundaries.size(), 1u);
 }

@@ -125,11 +125,17 @@ TEST(MotorPlanner, ConcretizeAppliesSwivelAndPower) {
     if (beat->frames[i].right->hand.fixed) continue;
     for (int f = 0; f < 5; ++f) EXPECT_NEAR(k.frames[i].curl[f], fist[f], 1e-12);
   }
-  Expressivity weak;
-  weak.pwr = -1.0;  // the blend weight is max(0, pwr): no opening beyond the prototype
-  const GestureKeys w = concretize(*beat, Side::Right, defaultAgent(), weak);
-  for (size_t i = 0; i < w.frames.size(); ++i)
-    EXPECT_EQ(w.frames[i].curl, fingerCurl(beat->frames[i].right->hand));
+  // Weak power relaxes a non-fixed hand: at pwr = -1 it is the relaxed hand, half-way at -0.5.
+  for (double pwr : {-1.0, -0.5}) {
+    Expressivity weak;
+    weak.pwr = pwr;
+    const GestureKeys w = concretize(*beat, Side::Right, defaultAgent(), weak);
+    for (size_t i = 0; i < w.frames.size(); ++i) {
+      const FingerCurl own = fingerCurl(beat->frames[i].right->hand);
+      for (int f = 0; f < 5; ++f)
+        EXPECT_NEAR(w.frames[i].curl[f], own[f] - pwr * (kRelaxedCurl[f] - own[f]), 1e-12);
+    }
+  }
 }
 
 TEST(GesturePlanner, ThresholdAndHorizonFormulas) {
@@ -162,10 +168,13 @@ TEST(GesturePlanner, RepetitionsLandOnStressedSyllablesWithinHorizon) {
           for (const Syllable& s : u.speech.syllables)
             on_stress = on_stress || (s.stress >= 1 && std::abs(s.vowel_onset - r) < 1e-12);
           EXPECT_TRUE(on_stress) << name << ": repetition at " << r;
-          // A full repeat, or a superimposed beat at one of the ladder's amplitudes.
-          EXPECT_NE(std::find(kRepeatAmplitudes.begin(), kRepeatAmplitudes.end(), rep.amplitude),
-                    kRepeatAmplitudes.end())
-              << name << ": repetition at " << r << " has amplitude " << rep.amplitude;
+          // One of the ladder's amplitudes, scaled for the repetition setting.
+          bool on_ladder = false;
+          for (double f : kRepeatAmplitudes)
+            on_ladder =
+                on_ladder || std::abs(repetitionAmplitude(f, e.rep) - rep.amplitude) < 1e-12;
+          EXPECT_TRUE(on_ladder) << name << ": repetition at " << r << " has amplitude "
+                                 << rep.amplitude;
           prev = r;
         }
       }
@@ -185,11 +194,12 @@ TEST(GesturePlanner, BeatIsSuperimposedOnTheDeicticHold) {
     EXPECT_EQ(g.prototype->name, "deictic_you");
     ASSERT_EQ(g.repetitions.size(), 1u);
     EXPECT_DOUBLE_EQ(g.repetitions[0].t, second_you);
-    // Superimposed with one of the ladder's amplitudes (§5.1, §5.3).
+    // Superimposed with one of the ladder's amplitudes, scaled for rep = 0 (§5.1, §5.3).
     const double f = g.repetitions[0].amplitude;
-    EXPECT_NE(std::find(kRepeatAmplitudes.begin(), kRepeatAmplitudes.end(), f),
-              kRepeatAmplitudes.end())
-        << f;
+    bool on_ladder = false;
+    for (double a : kRepeatAmplitudes)
+      on_ladder = on_ladder || std::abs(repetitionAmplitude(a, e.rep) - f) < 1e-12;
+    EXPECT_TRUE(on_ladder) << f;
     const Animation a = testing::synthesizeBuiltin("fig2", e);
     ASSERT_EQ(a.gestures.size(), 1u);
     EXPECT_EQ(a.gestures[0].stroke_ends.size(), 2u);

@@ -36,7 +36,7 @@
 
   <!-- §5.3 Repetition: stroke expansion looks ahead over a horizon of h0 * (1 + rep) seconds
        (docs/design.md, REP); rep = -1 never repeats. -->
-  <repetition h0="0.8"/>
+  <repetition h0="1.0"/>
 
   <!-- §5.2: the deictic "remains in a post-stroke hold": seconds a stroke end is held when
        nothing follows soon. -->
