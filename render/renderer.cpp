@@ -20,7 +20,6 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdio>
-#include <glm/ext/matrix_clip_space.hpp>
 #include <glm/ext/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #include <span>
@@ -441,17 +440,12 @@ void BodyRenderer::Impl::buildProgram(Impl& d) {
   d.u_model = glGetUniformLocation(d.program.get(), "u_model");
 }
 
-// Camera and palette uniforms (see renderer.h): contain-fits the framing box on the plane z = 0,
-// sets d.view_proj (world -> clip, unmirrored) and uploads its y-mirrored copy and the palette.
+// Camera and palette uniforms: sets d.view_proj (world -> clip, unmirrored) to synth/camera.h's
+// camera, which contain-fits the framing box on the plane z = 0 (options.width and .height are
+// already validated), and uploads its y-mirrored copy and the palette.
 void BodyRenderer::Impl::setCameraAndPalette(Impl& d) {
   const RenderOptions& options = d.options;
-  const double aspect = static_cast<double>(options.width) / options.height;
-  const double half_h = std::max(0.5 * (kFrameTop - kFrameBottom), kFrameHalfWidth / aspect);
-  const double fovy = 2.0 * std::atan(half_h / kCameraDistance);
-  const glm::dvec3 eye(0.0, kCameraHeight, kCameraDistance);
-  const glm::dmat4 view =
-      glm::lookAt(eye, glm::dvec3(0.0, kCameraHeight, 0.0), glm::dvec3(0.0, 1.0, 0.0));
-  d.view_proj = glm::perspective(fovy, aspect, kNearPlane, kFarPlane) * view;
+  d.view_proj = synth::cameraViewProjection(options.width, options.height);
   // GL row 0 is the bottom; mirror y so that glReadPixels returns the top row first.
   const glm::mat4 gpu_view_proj =
       glm::mat4(glm::scale(glm::dmat4(1.0), glm::dvec3(1.0, -1.0, 1.0)) * d.view_proj);

@@ -2,18 +2,9 @@
 // OpenGL 3.3 core through an OSMesa or EGL context (render/gl_context.h), multisampled, read back
 // as an RGBA image.
 //
-// Camera (world frame of docs/design.md: metres, +x the agent's left, +y up, +z towards the
-// viewer): a perspective camera on the +z axis at (0, kCameraHeight, kCameraDistance) looking
-// straight along -z (no tilt, no roll), i.e. the viewer faces the agent. Image x grows with world
-// +x, so the agent's LEFT hand (+x) appears on the image's RIGHT and the agent's right hand (x < 0)
-// on the image's left, as when facing a person. The vertical field of view is chosen so that the
-// framing box — lateral |x| <= kFrameHalfWidth, height kFrameBottom .. kFrameTop, on the plane
-// z = 0 — just fits the image ("contain"): at 4:3 the box's width fills the image and the height
-// shown grows to 2 * kFrameHalfWidth / aspect; at wider aspects the box's height fills it. This
-// keeps extreme-periphery gestures in frame: wrists up to ~0.75 m from the midline and up to
-// ~1.9 m high, at up to ~0.3 m in front of the body (nearer points look larger). At 4:3 the
-// image shows |x| <= 0.85 m and heights 0.76 .. 2.04 m on the plane z = 0 (vertical field of
-// view 22.6 degrees); at 16:9, |x| <= 1.07 m and 0.80 .. 2.00 m.
+// The camera is synth/camera.h's (a perspective camera facing the agent that contain-fits the
+// framing box; the agent's left hand appears on the image's right): its constants are used here
+// under their render:: names, and project() follows synth::projectToPixels's pixel convention.
 #pragma once
 
 #include <array>
@@ -29,16 +20,19 @@
 #include "render/limits.h"
 #include "render/mesh.h"
 #include "synth/animation.h"
+#include "synth/camera.h"
 #include "synth/skeleton.h"
 
 namespace gesturelab::render {
 
-inline constexpr double kFrameHalfWidth = 0.85;  // m, lateral half extent of the framing box
-inline constexpr double kFrameBottom = 0.80;     // m
-inline constexpr double kFrameTop = 2.00;        // m
-inline constexpr double kCameraHeight = 0.5 * (kFrameBottom + kFrameTop);  // m, = box centre
-inline constexpr double kCameraDistance = 3.2;               // m, from the plane z = 0
-inline constexpr double kNearPlane = 0.5, kFarPlane = 10.0;  // m, from the camera
+// The camera's constants (synth/camera.h), under the names the render code has always used.
+using synth::kCameraDistance;
+using synth::kCameraHeight;
+using synth::kFarPlane;
+using synth::kFrameBottom;
+using synth::kFrameHalfWidth;
+using synth::kFrameTop;
+using synth::kNearPlane;
 
 struct RenderOptions {
   int width = 640, height = 480;  // px; even (yuv420 video), kMinImageSize .. kMaxImageSize

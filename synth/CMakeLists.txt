@@ -18,6 +18,7 @@ add_library(gesturelab_synth
   sectors.cpp
   tcb.cpp
   ik.cpp
+  camera.cpp
   skeleton.cpp
   planning.cpp
   gesture_planner.cpp

@@ -20,6 +20,7 @@
 #include "render/image.h"
 #include "render/mesh.h"
 #include "synth/animation.h"
+#include "synth/camera.h"
 #include "synth/skeleton.h"
 #include "tests/synth/test_support.h"
 
@@ -286,6 +287,30 @@ TEST(RendererCameraTest, ExtremePeripheryStaysInFrame) {
     }
     // Waist-up: the head and hips are in the picture, the knees are not.
     EXPECT_GT(r.project({0.0, 0.5, 0.0}).y, h);
+  }
+}
+
+// The renderer sees through synth/camera.h's camera: BodyRenderer::project and
+// synth::projectToPixels give the same pixels for points over the whole frame, at several sizes
+// and aspects (what `gesturelab compare` measures is what the clips show).
+TEST(RendererCameraTest, ProjectEqualsTheSynthesisCameraProjection) {
+  const synth::Skeleton& skel = animation("neutral").skeleton;
+  for (const auto& [w, h] :
+       std::vector<std::pair<int, int>>{{640, 480}, {1280, 720}, {480, 480}, {320, 640}}) {
+    const BodyRenderer r(skel, flatOptions(w, h));
+    for (const double x : {-0.9, -0.3, 0.0, 0.45}) {
+      for (const double y : {0.6, 1.1, kCameraHeight, 2.1}) {
+        for (const double z : {-0.4, 0.0, 0.35, 1.2}) {
+          const glm::dvec2 p = r.project({x, y, z});
+          const glm::dvec2 q = synth::projectToPixels({x, y, z}, w, h);
+          EXPECT_NEAR(p.x, q.x, 1e-9) << w << "x" << h << " " << x << "," << y << "," << z;
+          EXPECT_NEAR(p.y, q.y, 1e-9) << w << "x" << h << " " << x << "," << y << "," << z;
+        }
+      }
+    }
+    const glm::dmat4 m = synth::cameraViewProjection(w, h), n = r.viewProjection();
+    for (int c = 0; c < 4; ++c)
+      for (int k = 0; k < 4; ++k) EXPECT_DOUBLE_EQ(m[c][k], n[c][k]) << c << "," << k;
   }
 }
 
