@@ -19,6 +19,7 @@ add_library(gesturelab_synth
   tcb.cpp
   ik.cpp
   camera.cpp
+  compare.cpp
   skeleton.cpp
   planning.cpp
   gesture_planner.cpp
