@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "cli/compare_command.h"
 #include "cli/data_lookup.h"
 #include "cli/expressivity_options.h"
 #include "render/clip.h"
@@ -343,6 +344,9 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--seed", rc.seed, "seed of the ADDNOISE hold noise");
   rc.expr.add(*render_cmd);
 
+  cli::CompareCommand cc;
+  CLI::App* compare_cmd = cc.add(app);
+
   std::string demo_out = "out/demo";
   CLI::App* demo_cmd = app.add_subcommand("demo", "the main job on built-in data");
   demo_cmd->add_option("--out", demo_out, "output directory")->capture_default_str();
@@ -384,6 +388,8 @@ int main(int argc, char** argv) {
       }
       return 0;
     }
+    if (*compare_cmd)
+      return cc.run([&] { return findData(*data_flag, data_option).dir; }, std::cout);
     if (*render_cmd) return runRender(rc, findData(*data_flag, data_option).dir);
     if (*demo_cmd) return demo(demo_out, findData(*data_flag, data_option).dir);
   } catch (const synth::SynthError& e) {

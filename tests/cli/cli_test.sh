@@ -10,7 +10,7 @@ trap 'rm -rf "$T"' EXIT
 source "$(dirname "$0")/common.sh"
 
 # --help everywhere.
-for sub in "" synth features render demo; do
+for sub in "" synth features compare render demo; do
   if $BIN $sub --help >"$T/help" 2>&1 && grep -q -i "usage" "$T/help"; then ok; else bad "--help for '$sub'"; fi
 done
 
@@ -28,6 +28,32 @@ g1=$($BIN features "$T/a.json" --csv | awk -F, '$1=="gesture_count"{print $2}')
 g2=$($BIN features "$UTT" --preset abrupt:0.5 --csv | awk -F, '$1=="gesture_count"{print $2}')
 [[ -n "$g1" && "$g1" == "$g2" ]] && ok || bad "features: json says '$g1', apml says '$g2'"
 
+# compare: a file with itself differs by 0; two settings of one utterance agree with the same
+# settings written to files first.
+if $BIN compare "$T/a.json" "$T/a.json" --csv >"$T/self.csv"; then
+  mean=$(awk -F, 'NR==2{print $8}' "$T/self.csv")
+  head -1 "$T/self.csv" | cut -d, -f8 | grep -qx mean_px && ok || bad "compare --csv: column 8 is not mean_px"
+  [[ "$mean" == "0" ]] && ok || bad "compare of a file with itself: mean_px '$mean'"
+else
+  bad "compare of a file with itself failed"
+fi
+$BIN compare "$T/a.json" "$T/a.json" | grep -q "640x480 px" && ok || bad "compare does not state the resolution"
+$BIN synth "$UTT" --spc 1 --out "$T/spc.json" && $BIN synth "$UTT" --out "$T/neutral.json" || bad "synth for compare"
+f=$($BIN compare "$T/neutral.json" "$T/spc.json" --csv | awk -F, 'NR==2{print $8}')
+s=$($BIN compare "$UTT" --a neutral --b spc=1 --csv | awk -F, 'NR==2{print $8}')
+[[ -n "$f" && "$f" == "$s" && "$f" != "0" ]] && ok || bad "compare: files say '$f', settings say '$s'"
+# --sweep: one row per dimension and value (oac 0.2 and 1, the others -1 and 1).
+if $BIN compare "$UTT" --sweep --csv --size 320x240 >"$T/sweep.csv"; then
+  [[ $(wc -l <"$T/sweep.csv") -eq 13 ]] && ok || bad "compare --sweep: $(wc -l <"$T/sweep.csv") lines, expected 13"
+  for dv in oac,0.2 oac,1 spc,-1 spc,1 tmp,-1 tmp,1 flt,-1 flt,1 pwr,-1 pwr,1 rep,-1 rep,1; do
+    grep -q "^fig2,$dv,320,240," "$T/sweep.csv" && ok || bad "compare --sweep: no row fig2,$dv"
+  done
+else
+  bad "compare --sweep failed"
+fi
+$BIN compare "$UTT" --sweep | grep -c "^fig2 " | grep -qx 12 && ok || bad "compare --sweep table: not 12 rows"
+$BIN synth "$UTT" --fps 30 --out "$T/fps30.json" || bad "synth --fps 30"
+
 printf '<performative type="announce">\n  <rheme>Hello\n    <emphasis intensity="0.4">you\n  </rheme>\n</performative>\n' >"$T/broken.apml"
 printf '<performative type="announce">\n  <emphasis intensity="2">you</emphasis>\n</performative>\n' >"$T/range.apml"
 printf '<performative>\n  <shout>hey</shout>\n</performative>\n' >"$T/unknown.apml"
@@ -44,4 +70,12 @@ expect_error "bad agent" "agent.xml:2" "$T/out.json" synth "$UTT" --agent "$T/ag
 expect_error "bad extension" "out.txt" "$T/out.txt" synth "$UTT" --out "$T/out.txt"
 expect_error "missing output dir" "nodir" "$T/nodir/out.json" synth "$UTT" --out "$T/nodir/out.json"
 expect_error "missing animation" "gone.json" "$T/out.json" features "$T/gone.json"
+expect_error "compare: missing file" "gone.json" "$T/out" compare "$T/a.json" "$T/gone.json"
+expect_error "compare: different fps" "25 fps.*30 fps" "$T/out" compare "$T/a.json" "$T/fps30.json"
+expect_error "compare: bad setting key" "--b 'spc=1,speed=2'.*unknown key 'speed'" "$T/out" compare "$UTT" --b spc=1,speed=2
+expect_error "compare: value out of range" "--a 'pwr=3'.*pwr.*outside" "$T/out" compare "$UTT" --a pwr=3
+expect_error "compare: unknown preset" "--a 'preset=nosuch'.*nosuch" "$T/out" compare "$UTT" --a preset=nosuch
+expect_error "compare: --a on files" "--a" "$T/out" compare "$T/a.json" "$T/a.json" --a spc=1
+# A failed compare prints nothing on standard output.
+$BIN compare "$UTT" --sweep --b spc=1 >"$T/stdout" 2>/dev/null; [[ $? -eq 1 && ! -s "$T/stdout" ]] && ok || bad "compare: a failed --sweep printed output or did not exit 1"
 finish cli

@@ -1,0 +1,67 @@
+// `gesturelab compare`: the screen-space visibility of a manipulation (synth/compare.h) between
+// two animation files, between two expressivity settings of one utterance, or for every dimension
+// at both ends against neutral (--sweep, the study's visibility table). docs/formats.md
+// "Comparison output" gives the output; docs/design.md "Visibility" the rules.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "cli/expressivity_options.h"
+#include "synth/compare.h"
+#include "synth/data_dir.h"
+
+namespace gesturelab::cli {
+
+// SETTING: a comma-separated list of KEY=VALUE, KEY one of the dimensions (oac, spc, tmp, flt,
+// pwr, rep) or `preset` (NAME or NAME:STRENGTH); the empty string or "neutral" for the agent's
+// defaults. The preset applies first, then the explicit values, over the agent's defaults
+// (ExpressivityOptions::resolve). `what` names the option in errors ("--a"). Throws
+// synth::SynthError naming the option, the setting and the key for an unknown or repeated key, a
+// value that is not a number or is outside the dimension's range, or an item without '='.
+ExpressivityOptions parseSetting(const std::string& setting, const std::string& what);
+
+// The dimension values --sweep compares against neutral: oac 0.2 and 1, the others -1 and +1.
+std::vector<double> sweepValues(std::string_view dimension);
+
+// One comparison of the output: what A and B are (file names, or utterance and setting) and the
+// difference.
+struct ComparisonRow {
+  std::string utterance;  // --sweep: the utterance's file name without extension
+  std::string dimension;  // --sweep: the dimension varied in B
+  double value = 0;       // --sweep: its value in B
+  std::string a, b;       // otherwise: what A and B are
+  synth::ScreenDifference diff;
+};
+
+// Writes rows as docs/formats.md "Comparison output" describes them: `sweep` selects the sweep
+// table (utterance, dimension, value, the dimension's own feature deltas) over the one-comparison
+// report; `csv` CSV over the aligned text.
+void printComparisons(std::ostream& out, const std::vector<ComparisonRow>& rows, bool sweep,
+                      bool csv);
+
+struct CompareCommand {
+  std::vector<std::string> inputs;  // two ANIMATION.json, or UTTERANCE.apml (several for --sweep)
+  std::string a, b;                 // SETTINGs of A and B (apml input)
+  bool sweep = false, csv = false;
+  std::string size = "640x480";
+  double rest_threshold = synth::CompareOptions{}.rest_threshold;
+  std::string lexicon, agent_file;
+  int fps = 25;
+  std::uint64_t seed = 1;
+
+  CLI::App* add(CLI::App& app);
+  // Runs the command, printing to `out` only once every comparison is done; `data` finds the data
+  // directory (called only for utterance input). Throws synth::SynthError for bad input.
+  int run(const std::function<synth::DataDir()>& data, std::ostream& out) const;
+
+ private:
+  CLI::Option* a_opt_ = nullptr;
+  CLI::Option* b_opt_ = nullptr;
+};
+
+}  // namespace gesturelab::cli
