@@ -17,6 +17,7 @@ namespace gesturelab::synth {
 inline constexpr std::size_t kComparedPointsPerHand = 6;
 inline constexpr std::size_t kComparedPoints = 2 * kComparedPointsPerHand;  // 12
 
+// The defaults and why: docs/design.md "Visibility".
 struct CompareOptions {
   int width = 640, height = 480;  // px, the image the distances are measured in (positive)
   // m: a frame counts when a wrist of either animation is more than this far from that
