@@ -18,6 +18,8 @@ add_library(gesturelab_synth
   sectors.cpp
   tcb.cpp
   ik.cpp
+  camera.cpp
+  compare.cpp
   skeleton.cpp
   planning.cpp
   gesture_planner.cpp
