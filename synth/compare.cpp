@@ -183,7 +183,7 @@ std::vector<std::string> dimensionFeatures(std::string_view dimension) {
   if (dimension == "tmp") return {"mean_stroke_duration_s"};
   if (dimension == "flt") return {"retractions", "mean_jerk_mps3"};
   if (dimension == "pwr") return {"peak_acceleration_mps2", "mean_hand_closure", "overshoot_m"};
-  if (dimension == "rep") return {"stroke_count"};
+  if (dimension == "rep") return {"stroke_count", "repetition_travel_m"};
   throw SynthError("unknown expressivity dimension '" + std::string(dimension) +
                    "' (expected oac, spc, tmp, flt, pwr, rep)");
 }

@@ -7,6 +7,7 @@
 #include <functional>
 #include <sstream>
 
+#include "synth/compare.h"
 #include "synth/features.h"
 #include "synth/gesture_planner.h"
 #include "tests/synth/test_support.h"
@@ -124,6 +125,33 @@ TEST_P(Manipulation, BothEndsMoveTheMainFeatureStrictlyAwayFromNeutral) {
     }
     EXPECT_GT((hi - base) * c.direction, 0.0)
         << name << ": " << c.feature << " does not move at the high end" << trace;
+  }
+}
+
+// A participant must be able to see each manipulation: every dimension's end values differ from
+// neutral on screen (the mean projected distance of the wrists and fingertips at 640x480 under
+// the renderer's camera, synth/compare.h) by at least 5 px; power may show it through the hand
+// shape instead, a mean closure change of at least 0.15.
+TEST_P(Manipulation, BothEndsAreVisibleOnScreen) {
+  const std::string name = GetParam();
+  const Expressivity neutral = testing::defaultAgent().defaults;
+  const Animation base = testing::synthesizeBuiltin(name, neutral);
+  for (const std::string_view dim_view : Expressivity::kNames) {
+    const std::string dim(dim_view);
+    for (double v : {dim == "oac" ? 0.2 : -1.0, 1.0}) {
+      Expressivity e = neutral;
+      e[dim] = v;
+      const ScreenDifference d = compareAnimations(base, testing::synthesizeBuiltin(name, e));
+      const std::string what = name + " " + dim + "=" + std::to_string(v) + ": " +
+                               std::to_string(d.mean_px) + " px, closure " +
+                               std::to_string(d.closure_diff);
+      if (dim == "oac" && v > neutral.oac && !hasTagAbove(name, neutral.oac)) {
+        EXPECT_EQ(d.mean_px, 0.0) << what;  // nothing to add: the same gestures
+        continue;
+      }
+      const bool visible = d.mean_px >= 5.0 || (dim == "pwr" && d.closure_diff >= 0.15);
+      EXPECT_TRUE(visible) << what;
+    }
   }
 }
 
