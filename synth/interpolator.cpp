@@ -84,8 +84,8 @@ WristTcb wristTcb(const Expressivity& expr, FrameType key_type) {
   p.continuity = std::min(expr.flt, 0.0);
   if (key_type == FrameType::StrokeEnd) {
     // §5.3 Power: "tense movements should exhibit less overshoot". Tension = pwr for pwr >= 0
-    // (tension 1 stops the wrist on the stroke end); negative tension is not used, since a
-    // slack spline makes the stroke speed up into its end, the opposite of a weak movement.
+    // (tension 1 stops the wrist on the stroke end), kWeakTension * pwr below (a slack end that
+    // runs on and settles back; not -1, which would make the stroke speed up into its end).
     // Bias with KB's sign convention (b > 0 overshoots): bias = -pwr, so that powerful strokes
     // overshoot less and weak ones more.
     p.tension = expr.pwr >= 0.0 ? expr.pwr : kWeakTension * expr.pwr;

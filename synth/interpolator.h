@@ -1,6 +1,7 @@
 // Interpolator (§4, §5.3): in-between frames at the animation rate. Each wrist's position follows
 // a Kochanek–Bartels spline through its timed keys (continuity min(flt, 0); at stroke-end keys
-// tension max(pwr, 0) and bias -pwr, see WristTcb and docs/design.md "FLT", "PWR"); hand
+// tension pwr (0.75 pwr below 0) and bias -pwr, see WristTcb and docs/design.md "FLT", "PWR"),
+// re-timed over strokes by power and smoothed in time by high fluidity; hand
 // orientations are slerped, hand shapes and swivel angles blended with an ease curve; the arm is
 // solved by IK every frame; ADDNOISE adds smooth seeded noise on holds.
 #pragma once
@@ -20,11 +21,12 @@ namespace gesturelab::synth {
 // refines it (README "Model"; each rule is commented in the implementation):
 //  - continuity = min(flt, 0) at every key: KB continuity -1 gives corners (jerky), 0 the smooth
 //    Catmull-Rom case; positive continuity would give "inverted corners", a velocity jump again,
-//    so positive fluidity acts through the rest phases only.
-//  - at stroke-end keys, tension = max(pwr, 0) and bias = -pwr: tension 1 stops the wrist exactly
-//    on the stroke end, and KB's bias > 0 is overshoot, so the sign makes power reduce overshoot
-//    as §5.3 says; other keys keep tension = bias = 0.
-inline constexpr double kWeakTension = 0.75;  // stroke-end tension = kWeakTension * pwr, pwr < 0
+//    so positive fluidity acts through the rest phases, the transitions and fluidSmoothing.
+//  - at stroke-end keys, tension = pwr for pwr >= 0 and kWeakTension * pwr below, bias = -pwr:
+//    tension 1 stops the wrist exactly on the stroke end, a slack end (tension < 0) lets a weak
+//    stroke run on and settle back; KB's bias > 0 is overshoot, so the sign makes power reduce
+//    overshoot as §5.3 says; other keys keep tension = bias = 0.
+inline constexpr double kWeakTension = 0.75;
 struct WristTcb {
   double tension = 0, continuity = 0, bias = 0;
 };
