@@ -19,6 +19,7 @@ add_library(gesturelab_synth
   tcb.cpp
   ik.cpp
   skeleton.cpp
+  joint_limits.cpp
   planning.cpp
   gesture_planner.cpp
   motor_planner.cpp

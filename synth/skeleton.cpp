@@ -25,6 +25,7 @@
 #include <string>
 
 #include "synth/error.h"
+#include "synth/joint_limits.h"
 
 namespace gesturelab::synth {
 
@@ -279,13 +280,36 @@ glm::dvec3 matrixToEulerZXY(const glm::dmat3& m) {
 //   the rest +z to the bend direction, so the elbow hinge is the upper arm's local x axis;
 //   elbow local = Rx(-flexion) (a positive flexion swings the forearm from -y towards +z in the
 //   upper arm's frame, i.e. forwards in the rest pose, for both arms);
-//   forearm world F = S Rx(-flexion); wrist local = F^T hand_world; clavicle local = identity;
+//   forearm world F = S Rx(-flexion); wrist local = F^T hand_world (clamped to the wrist's range
+//   when asked); clavicle local = the given rotation (identity in the short form);
 //   shoulder local = (clavicle world)^T S.
 // Straight arm (sin(flexion) < 1e-9): the bend direction is undefined; we keep the previous
 // upper-arm frame's z axis (pose.local as given), falling back to world +z, then +y, each
 // projected perpendicular to u. Elbow twist is carried by the wrist's local rotation.
 void setArmPose(const Skeleton& skel, Pose& pose, Side side, const glm::dvec3& elbow,
                 const glm::dvec3& wrist, const glm::dmat3& hand_world) {
+  setArmPose(skel, pose, side, glm::dmat3(1.0), elbow, wrist, hand_world, false);
+}
+
+glm::dvec3 shoulderPosition(const Skeleton& skel, const Pose& pose, Side side,
+                            const glm::dmat3& clavicle) {
+  checkPose(skel, pose);
+  const std::string p = sidePrefix(side);
+  const auto ci = static_cast<std::size_t>(requireJoint(skel, p + "clavicle"));
+  const auto si = static_cast<std::size_t>(requireJoint(skel, p + "shoulder"));
+  Pose with = pose;
+  with.local[ci] = clavicle;
+  return forwardKinematics(skel, with)[si];
+}
+
+glm::dvec3 restShoulderPosition(const BodyDimensions& body, Side side) {
+  const double sx = side == Side::Right ? -1.0 : 1.0;
+  return {sx * body.shoulder_half_width, body.shoulder_height, 0.0};
+}
+
+void setArmPose(const Skeleton& skel, Pose& pose, Side side, const glm::dmat3& clavicle,
+                const glm::dvec3& elbow, const glm::dvec3& wrist, const glm::dmat3& hand_world,
+                bool clamp_wrist) {
   checkPose(skel, pose);
   const std::string p = sidePrefix(side);
   const int clav = requireJoint(skel, p + "clavicle");
@@ -295,7 +319,7 @@ void setArmPose(const Skeleton& skel, Pose& pose, Side side, const glm::dvec3& e
   const auto ci = static_cast<std::size_t>(clav), si = static_cast<std::size_t>(shoulder),
              ei = static_cast<std::size_t>(elb), wi = static_cast<std::size_t>(wr);
 
-  pose.local[ci] = glm::dmat3(1.0);
+  pose.local[ci] = clavicle;
   std::vector<glm::dmat3> rot;
   const std::vector<glm::dvec3> pos = forwardKinematics(skel, pose, &rot);
   const glm::dmat3& clav_world = rot[ci];
@@ -331,6 +355,7 @@ void setArmPose(const Skeleton& skel, Pose& pose, Side side, const glm::dvec3& e
   pose.local[si] = glm::transpose(clav_world) * upper_world;
   pose.local[ei] = elbow_local;
   pose.local[wi] = glm::transpose(fore_world) * hand_world;
+  if (clamp_wrist) pose.local[wi] = clampWrist(side, pose.local[wi]);  // docs/design.md
 }
 
 glm::dvec3 restPalmNormal(Side side) {

@@ -51,8 +51,27 @@ enum class Side { Right, Left };
 // puts the elbow and wrist at the given world positions (which must be consistent with the arm's
 // bone lengths) and the hand at world orientation `hand_world` (columns: the hand's rest-frame
 // axes expressed in world coordinates).
+// This form sets the clavicle's local rotation to identity and reproduces `hand_world` exactly.
 void setArmPose(const Skeleton& skel, Pose& pose, Side side, const glm::dvec3& elbow,
                 const glm::dvec3& wrist, const glm::dmat3& hand_world);
+
+// As above, with the clavicle's local rotation `clavicle` (the shoulder moves with it, so the
+// elbow and wrist must be consistent with shoulderPosition(skel, pose, side, clavicle)); with
+// `clamp_wrist` the wrist's local rotation is clamped to its range of motion (joint_limits.h
+// clampWrist, docs/design.md "Joint limits"), and the hand then reaches `hand_world` only where
+// that lies inside the range.
+void setArmPose(const Skeleton& skel, Pose& pose, Side side, const glm::dmat3& clavicle,
+                const glm::dvec3& elbow, const glm::dvec3& wrist, const glm::dmat3& hand_world,
+                bool clamp_wrist);
+
+// World position of one arm's shoulder joint when its clavicle has the local rotation
+// `clavicle` and the rest of the trunk is as in `pose`.
+glm::dvec3 shoulderPosition(const Skeleton& skel, const Pose& pose, Side side,
+                            const glm::dmat3& clavicle);
+
+// The rest-pose world position of one arm's shoulder joint for a body (as Skeleton::build
+// places it: shoulder_half_width out, at shoulder_height, in the plane z = 0).
+glm::dvec3 restShoulderPosition(const BodyDimensions& body, Side side);
 
 // Bends the finger joints of one hand: curl 0 = straight .. 1 = fully flexed.
 void setHandCurl(const Skeleton& skel, Pose& pose, Side side, const FingerCurl& curl);
