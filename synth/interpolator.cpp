@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "synth/ik.h"
+#include "synth/joint_limits.h"
 #include "synth/tcb.h"
 
 namespace gesturelab::synth {
@@ -142,8 +143,17 @@ std::vector<AnimationFrame> interpolate(const MotorPlan& plan, const Skeleton& s
       const glm::dquat q = glm::slerp(a.orientation, b.orientation, e);
       FingerCurl curl;
       for (int c = 0; c < 5; ++c) curl[c] = a.curl[c] + e * (b.curl[c] - a.curl[c]);
-      const ArmSolution arm = solveArmIK(chain[s], target, swivel);
-      setArmPose(skeleton, pose, sides[s], arm.elbow, arm.wrist, glm::mat3_cast(q));
+      // docs/design.md "Clavicle", "Joint limits": the clavicle lifts for targets above the
+      // shoulder and the IK starts from the shoulder where it puts it; the swivel keeps the
+      // shoulder in its range and the wrist's rotation is clamped to its range.
+      const glm::dmat3 clavicle =
+          clavicleRotation(sides[s], clavicleElevation(target.y - chain[s].shoulder.y));
+      ArmChain arm_chain = chain[s];
+      arm_chain.shoulder = shoulderPosition(skeleton, pose, sides[s], clavicle);
+      target = limitReach(arm_chain.shoulder, target, arm_chain.upper + arm_chain.lower,
+                          kFrameReachKnee, kFrameReachLimit);
+      const ArmSolution arm = solveArmIK(arm_chain, target, limitSwivel(arm_chain, target, swivel));
+      setArmPose(skeleton, pose, sides[s], clavicle, arm.elbow, arm.wrist, glm::mat3_cast(q), true);
       setHandCurl(skeleton, pose, sides[s], curl);
       frame.curl[s] = curl;
       double closure = 0;

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "synth/ik.h"
+#include "synth/joint_limits.h"
 #include "synth/sectors.h"
 
 namespace gesturelab::synth {
@@ -33,8 +34,17 @@ GestureKeys concretize(const GesturePrototype& proto, Side side, const AgentProf
     const HandPose& hp = poseFor(f, side, proto);
     KeyPose k;
     k.type = f.type;
-    k.target = handToWorld(armTargetRelative(hp.arm, agent, rest ? 0.0 : expr.spc, !rest), side,
-                           agent.body);
+    glm::dvec3 rel = armTargetRelative(hp.arm, agent, rest ? 0.0 : expr.spc, !rest);
+    // docs/design.md "Two-handed gestures": after the spc scaling, both hands of a two-handed
+    // gesture keep kMinTwoHandedLateral metres towards their own side of the midline.
+    if (!rest && proto.hands == Handedness::Both) rel.x = std::max(rel.x, kMinTwoHandedLateral);
+    k.target = handToWorld(rel, side, agent.body);
+    // docs/design.md "Reach": targets beyond the knee are pulled back along the shoulder->target
+    // line by the soft reach limit, so no key locks the arm straight.
+    if (!rest) {
+      k.target = limitReach(restShoulderPosition(agent.body, side), k.target,
+                            agent.body.upper_arm + agent.body.forearm);
+    }
     const double theta = hp.swivel.value_or(agent.default_swivel);
     k.swivel = rest ? theta : spcSwivel(theta, expr.spc);  // §5.3, MotorPlanner stage
     k.orientation = glm::quat_cast(handOrientation(

@@ -24,6 +24,11 @@ inline constexpr double kMinPreparation = 0.12;  // s: the shortest preparation 
 // stroke again; see repeatTiming for what a smaller one does).
 inline constexpr std::array<double, 5> kRepeatAmplitudes = {1.0, 0.6, 0.4, 0.25, 0.15};
 
+// docs/design.md "Two-handed gestures": the least lateral offset, metres from the midline
+// towards the hand's own side, of every key target of a gesture that uses both hands (after the
+// spc scaling), so that the two hands never meet or pass through each other.
+inline constexpr double kMinTwoHandedLateral = 0.06;
+
 // The hands in track order: [0] right, [1] left.
 inline constexpr Side kSides[2] = {Side::Right, Side::Left};
 
@@ -43,7 +48,9 @@ struct GestureKeys {
   int stroke_begin = 0, stroke_end = 0;  // indices into frames
 };
 
-// `rest` selects the unscaled rest-pose behaviour (no spc, no power).
+// `rest` selects the unscaled rest-pose behaviour (no spc, no power, no reach limit). Otherwise
+// the targets of two-handed gestures keep kMinTwoHandedLateral from the midline and every target
+// is pulled inside the soft reach limit (joint_limits.h limitReach).
 GestureKeys concretize(const GesturePrototype& proto, Side side, const AgentProfile& agent,
                        const Expressivity& expr, bool rest = false);
 

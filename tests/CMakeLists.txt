@@ -29,6 +29,7 @@ add_executable(synth_tests
   synth/manipulation_test.cpp
   synth/json_test.cpp
   synth/joint_limits_test.cpp
+  synth/geometry_test.cpp
 )
 target_link_libraries(synth_tests PRIVATE gesturelab::synth GTest::gtest_main GTest::gmock gesturelab::options)
 gesturelab_test_data(synth_tests)

@@ -112,11 +112,14 @@ TEST(GestureLang, Fig3ParsesAsWritten) {
   EXPECT_FALSE(g.isRest());
 }
 
-TEST(GestureLang, ShippedDeicticYouIsFig3) {
+// The shipped deictic_you points with the index finger; Fig. 3 as printed is the variant file
+// deictic_you_fig3.gesture, which differs from the figure only in its GESTURE name.
+TEST(GestureLang, ShippedFig3VariantIsFig3) {
   GesturePrototype fig = parseGesture(kFig3);
-  GesturePrototype file = loadGesture(test_data::dataDir().lexiconDir() + "/deictic_you.gesture");
+  const std::string path = test_data::dataDir().lexiconDir() + "/deictic_you_fig3.gesture";
+  GesturePrototype file = loadGesture(path);
   ASSERT_EQ(file.frames.size(), fig.frames.size());
-  EXPECT_EQ(file.name, fig.name);
+  EXPECT_EQ(file.name, "deictic_you_fig3");
   EXPECT_EQ(file.hands, fig.hands);
   for (std::size_t i = 0; i < fig.frames.size(); ++i) {
     SCOPED_TRACE(i);
@@ -131,9 +134,10 @@ TEST(GestureLang, ShippedDeicticYouIsFig3) {
     EXPECT_EQ(a.wrist.finger_base, b.wrist.finger_base);
     EXPECT_EQ(a.wrist.palm, b.wrist.palm);
     EXPECT_EQ(a.add_noise, b.add_noise);
+    EXPECT_EQ(a.hand.fixed, b.hand.fixed);
     EXPECT_FALSE(file.frames[i].left.has_value());
   }
-  EXPECT_EQ(file.frames[0].loc.file, test_data::dataDir().lexiconDir() + "/deictic_you.gesture");
+  EXPECT_EQ(file.frames[0].loc.file, path);
 }
 
 TEST(GestureLang, CommentsBlankLinesIndentationAndCrLf) {

@@ -131,6 +131,7 @@ TEST(Lexicon, RulesMatchTheIntendedTags) {
   };
   const Case cases[] = {
       {tag("emphasis", {{"deictic", "you"}}), "deictic_you"},
+      {tag("emphasis", {{"deictic", "you-fig3"}}), "deictic_you_fig3"},
       {tag("emphasis", {{"deictic", "listener"}}), "point_listener"},
       {tag("emphasis", {{"deictic", "me"}}), "deictic_self"},
       {tag("emphasis", {{"deictic", "self"}}), "deictic_self"},
@@ -237,10 +238,46 @@ TEST(Lexicon, MirroredPrototypesHaveLeftEqualToRight) {
   EXPECT_TRUE(lex.rest().mirrored);
 }
 
+// §5.2 "preserve semantic value": the hand shapes that carry a gesture's meaning are :fixed, so
+// Power does not close them into fists; the beat's is not (§5.4: abrupt forces a fist for beats).
+TEST(Lexicon, MeaningCarryingHandShapesAreFixed) {
+  const Lexicon& lex = shipped();
+  const struct {
+    const char* gesture;
+    bool fixed;
+  } cases[] = {{"deictic_you", true}, {"point_listener", true},   {"circumscribe", true},
+               {"reject", false},     {"metaphoric_offer", true}, {"deictic_self", true},
+               {"beat", false},       {"deictic_you_fig3", false}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.gesture);
+    const GesturePrototype* g = lex.find(c.gesture);
+    ASSERT_NE(g, nullptr);
+    for (const KeyFrame& f : g->frames) {
+      for (const auto* p : {&f.right, &f.left}) {
+        if (*p) {
+          EXPECT_EQ((*p)->hand.fixed, c.fixed) << "frame at line " << f.loc.line;
+        }
+      }
+    }
+  }
+}
+
 TEST(Lexicon, PrototypesHaveThePaperShapes) {
   const Lexicon& lex = shipped();
-  {  // deictic_you: X fixed on every frame, a post-stroke hold with noise
+  {  // deictic_you: an index point at the listener (fingers away, +z) that power cannot close,
+     // X fixed on every frame, a post-stroke hold with noise
     const GesturePrototype& g = *lex.find("deictic_you");
+    for (const KeyFrame& f : g.frames) {
+      EXPECT_TRUE(f.right->arm.x_fixed);
+      EXPECT_EQ(f.right->hand.form, HandForm::Index);
+      EXPECT_TRUE(f.right->hand.fixed);
+      EXPECT_EQ(f.right->wrist.finger_base, Direction::Away);
+    }
+    EXPECT_EQ(g.frames.back().type, FrameType::PostStrokeHold);
+    EXPECT_TRUE(g.frames.back().right->add_noise);
+  }
+  {  // deictic_you_fig3: Fig. 3 as printed, X fixed on every frame, a post-stroke hold with noise
+    const GesturePrototype& g = *lex.find("deictic_you_fig3");
     for (const KeyFrame& f : g.frames) EXPECT_TRUE(f.right->arm.x_fixed);
     EXPECT_EQ(g.frames.back().type, FrameType::PostStrokeHold);
     EXPECT_TRUE(g.frames.back().right->add_noise);
@@ -263,13 +300,15 @@ TEST(Lexicon, PrototypesHaveThePaperShapes) {
     EXPECT_EQ(b.arm.z, SectorZ::Middle);
     for (const KeyFrame& f : g.frames) EXPECT_FALSE(f.right->hand.fixed);
   }
-  {  // deictic_self: both hands end near the chest, palms towards the body
+  {  // deictic_self: both hands end near the chest, each on its own side, palms towards the
+     // body, fingers up (so that the hands never overlap at the midline)
     const GesturePrototype& g = *lex.find("deictic_self");
     const HandPose& e = *g.frames[static_cast<std::size_t>(g.strokeEnd())].right;
-    EXPECT_EQ(e.arm.x, SectorX::CC);
-    EXPECT_EQ(e.arm.y, SectorY::CC);
-    EXPECT_EQ(e.arm.z, SectorZ::Near);
-    EXPECT_EQ(e.wrist.finger_base, Direction::Inwards);
+    ASSERT_TRUE(e.arm.position.has_value());
+    EXPECT_GT(e.arm.position->x, 0.0);  // towards the hand's own side of the midline
+    EXPECT_GT(e.arm.position->z, 0.0);  // in front of the solar plexus
+    EXPECT_TRUE(e.arm.z_fixed);
+    EXPECT_EQ(e.wrist.finger_base, Direction::Up);
     EXPECT_EQ(e.wrist.palm, Direction::Towards);
   }
   {  // reject: right arm from shoulder level down and out, a curved stroke
@@ -288,13 +327,15 @@ TEST(Lexicon, PrototypesHaveThePaperShapes) {
     EXPECT_LT(static_cast<int>(t.arm.x), static_cast<int>(s.arm.x));  // outwards
     EXPECT_TRUE(t.wrist.palm == Direction::Down || t.wrist.palm == Direction::Outwards);
   }
-  {  // circumscribe: two-handed, cupped, several stroke keys in the central sectors
+  {  // circumscribe: two-handed, cupped, several stroke keys in front of the torso, within the
+     // periphery
     const GesturePrototype& g = *lex.find("circumscribe");
     int strokes = 0;
     for (const KeyFrame& f : g.frames) {
       if (f.type == FrameType::Stroke) ++strokes;
       EXPECT_EQ(f.right->hand.form, HandForm::Cup);
-      EXPECT_TRUE(f.right->arm.x == SectorX::C || f.right->arm.x == SectorX::CC);
+      EXPECT_TRUE(f.right->arm.x == SectorX::P || f.right->arm.x == SectorX::C ||
+                  f.right->arm.x == SectorX::CC);
       EXPECT_TRUE(f.right->arm.z == SectorZ::Middle || f.right->arm.z == SectorZ::Far);
     }
     EXPECT_GE(strokes, 2);

@@ -4,8 +4,10 @@
      given) is an attribute of the tag and whose value (if given) equals that attribute's value
      wins. Each gesture="NAME" is NAME.gesture in this folder; rest="NAME" names the rest pose. -->
 <lexicon rest="rest">
-  <!-- §5.1: deictic reference to the interviewer ("you"): Fig. 3. -->
+  <!-- §5.1: deictic reference to the interviewer ("you"): an index point at the listener. -->
   <rule element="emphasis" attr="deictic" value="you" gesture="deictic_you"/>
+  <!-- The paper's own Fig. 3 encoding of the same deictic (an open hand on the upper torso). -->
+  <rule element="emphasis" attr="deictic" value="you-fig3" gesture="deictic_you_fig3"/>
   <rule element="emphasis" attr="deictic" value="listener" gesture="point_listener"/>
   <!-- §5.1: deictic to herself with both hands ("me"). -->
   <rule element="emphasis" attr="deictic" value="me" gesture="deictic_self"/>
