@@ -27,7 +27,7 @@ inline constexpr std::array<double, 5> kRepeatAmplitudes = {1.0, 0.6, 0.4, 0.25,
 // docs/design.md "Two-handed gestures": the least lateral offset, metres from the midline
 // towards the hand's own side, of every key target of a gesture that uses both hands (after the
 // spc scaling), so that the two hands never meet or pass through each other.
-inline constexpr double kMinTwoHandedLateral = 0.06;
+inline constexpr double kMinTwoHandedLateral = 0.09;
 
 // The hands in track order: [0] right, [1] left.
 inline constexpr Side kSides[2] = {Side::Right, Side::Left};
