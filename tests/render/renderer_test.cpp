@@ -33,6 +33,9 @@ using synth::Expressivity;
 // ---------------------------------------------------------------------------------------------
 // Helpers
 
+// The paper's Fig. 2 utterance with its deictic performed as Fig. 3 encodes it (the lexicon's
+// deictic_you_fig3, deictic="you-fig3"): an open hand that power closes, held in front of the
+// lower chest, below the chest patch the shading test samples.
 const Animation& animation(const std::string& key) {
   static std::map<std::string, Animation> cache;
   auto it = cache.find(key);
@@ -40,7 +43,16 @@ const Animation& animation(const std::string& key) {
     Expressivity e;
     if (key == "spc+1") e.spc = 1.0;
     if (key == "pwr+1") e.pwr = 1.0;
-    it = cache.emplace(key, synth::testing::synthesizeBuiltin("fig2", e)).first;
+    const synth::testing::Utterance& u = synth::testing::utterance("fig2");
+    synth::Apml apml = u.apml;
+    for (synth::ApmlTag& tag : apml.tags) {
+      auto d = tag.attrs.find("deictic");
+      if (d != tag.attrs.end() && d->second == "you") d->second = "you-fig3";
+    }
+    it = cache
+             .emplace(key, synth::synthesize(apml, u.speech, synth::testing::builtinLexicon(),
+                                             synth::testing::defaultAgent(), e))
+             .first;
   }
   return it->second;
 }
