@@ -21,6 +21,7 @@ add_library(gesturelab_synth
   camera.cpp
   compare.cpp
   skeleton.cpp
+  joint_limits.cpp
   planning.cpp
   gesture_planner.cpp
   motor_planner.cpp

@@ -41,6 +41,11 @@ inline constexpr std::array<double, 5> kRepeatAmplitudes = {1.0, 0.6, 0.4, 0.25,
 // whole stroke again, squeezed by the MotorPlanner into the time there is (a faster repeat).
 double repetitionAmplitude(double fit, double rep);
 
+// docs/design.md "Two-handed gestures": the least lateral offset, metres from the midline
+// towards the hand's own side, of every key target of a gesture that uses both hands (after the
+// spc scaling), so that the two hands never meet or pass through each other.
+inline constexpr double kMinTwoHandedLateral = 0.09;
+
 // The hands in track order: [0] right, [1] left.
 inline constexpr Side kSides[2] = {Side::Right, Side::Left};
 
@@ -88,7 +93,9 @@ KeyPose towardsRest(const KeyPose& held, const KeyPose& rest, double r);
 std::pair<double, double> viaTiming(const AgentProfile& agent, double b, const glm::dvec3& from,
                                     const glm::dvec3& via, const glm::dvec3& to);
 
-// `rest` selects the unscaled rest-pose behaviour (no spc, no power).
+// `rest` selects the unscaled rest-pose behaviour (no spc, no power, no reach limit). Otherwise
+// the targets of two-handed gestures keep kMinTwoHandedLateral from the midline and every target
+// is pulled inside the soft reach limit (joint_limits.h limitReach).
 GestureKeys concretize(const GesturePrototype& proto, Side side, const AgentProfile& agent,
                        const Expressivity& expr, bool rest = false);
 
