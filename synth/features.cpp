@@ -131,7 +131,9 @@ double strokeAcceleration(const Animation& anim) {
       double peak = 0;
       for (int s = 0; s < 2; ++s) {
         if (!usesHand(g.hands, s)) continue;
-        for (int k = std::max(1, static_cast<int>(std::ceil(p.start * anim.fps)));
+        // Both speeds from frames inside the stroke: the junction with the preparation (whose
+        // pace the stroke does not set) is left out.
+        for (int k = std::max(1, static_cast<int>(std::ceil(p.start * anim.fps)) + 1);
              k + 1 < n && k <= static_cast<int>(std::floor(p.end * anim.fps)); ++k) {
           const double v_after =
               glm::length(anim.frames[k + 1].wrist[s] - anim.frames[k].wrist[s]) / dt;

@@ -26,28 +26,43 @@ double ease(double u) { return u * u * (3.0 - 2.0 * u); }
 struct HandTrack {
   TcbSpline spline;
   std::vector<double> times;
-  std::vector<std::pair<double, double>> strokes;  // [start, end] of each stroke, seconds
+  std::vector<std::pair<double, double>> phases;  // [start, end] of each phase, seconds
+  std::vector<double> stroke_ends;                // seconds
 };
 
-// The strokes of a track: from each stroke-start key to the next stroke-end key.
-std::vector<std::pair<double, double>> strokeSpans(const std::vector<TimedKey>& track) {
+// The phases of a track as spans between its phase-boundary keys: stroke starts and ends, rest
+// keys and the two keys of every hold (a key at the same target as its neighbour). The keys in
+// between (a stroke's or retraction's pass-through keys) belong to the span around them.
+std::vector<std::pair<double, double>> phaseSpans(const std::vector<TimedKey>& track) {
   std::vector<std::pair<double, double>> spans;
   double start = -1;
-  for (const TimedKey& k : track) {
-    if (k.pose.type == FrameType::StrokeStart) start = k.t;
-    if (k.pose.type == FrameType::StrokeEnd && start >= 0 && k.t > start) {
-      spans.emplace_back(start, k.t);
-      start = -1;
-    }
+  for (size_t i = 0; i < track.size(); ++i) {
+    const TimedKey& k = track[i];
+    const bool hold = (i > 0 && track[i - 1].pose.target == k.pose.target) ||
+                      (i + 1 < track.size() && track[i + 1].pose.target == k.pose.target);
+    const bool boundary = hold || k.pose.type == FrameType::StrokeStart ||
+                          k.pose.type == FrameType::StrokeEnd || k.pose.type == FrameType::Rest ||
+                          i == 0 || i + 1 == track.size();
+    if (!boundary) continue;
+    if (start >= 0 && k.t > start) spans.emplace_back(start, k.t);
+    start = k.t;
   }
   return spans;
 }
 
-// The spline time for time t (s): inside a stroke, re-timed by powerProfile over the whole
-// stroke (docs/design.md "PWR"); elsewhere t itself.
+// The stroke-end times of a track, seconds.
+std::vector<double> strokeEnds(const std::vector<TimedKey>& track) {
+  std::vector<double> ends;
+  for (const TimedKey& k : track)
+    if (k.pose.type == FrameType::StrokeEnd) ends.push_back(k.t);
+  return ends;
+}
+
+// The spline time for time t (s): re-timed by powerProfile over the whole phase t lies in
+// (docs/design.md "PWR").
 double powerTime(const HandTrack& track, double t, double a) {
   if (a == 0.0) return t;
-  for (const auto& [t0, t1] : track.strokes) {
+  for (const auto& [t0, t1] : track.phases) {
     if (t > t0 && t < t1) return t0 + (t1 - t0) * powerProfile((t - t0) / (t1 - t0), a);
   }
   return t;
@@ -60,8 +75,7 @@ double powerTime(const HandTrack& track, double t, double a) {
 glm::dvec3 wristTarget(const HandTrack& track, double t, double profile, double sigma) {
   // The window narrows to nothing at each stroke end, so that the wrist still passes through the
   // stroke-end pose on the accent (docs/design.md "Stroke sync").
-  for (const auto& stroke : track.strokes)
-    sigma = std::min(sigma, std::abs(t - stroke.second) / 3.0);
+  for (double end : track.stroke_ends) sigma = std::min(sigma, std::abs(t - end) / 3.0);
   if (sigma <= 0.0) return track.spline.eval(powerTime(track, t, profile));
   constexpr int kTaps = 8;  // on each side
   glm::dvec3 sum(0.0);
@@ -85,11 +99,11 @@ WristTcb wristTcb(const Expressivity& expr, FrameType key_type) {
   p.continuity = std::min(expr.flt, 0.0);
   if (key_type == FrameType::StrokeEnd) {
     // §5.3 Power: "tense movements should exhibit less overshoot". Tension = pwr for pwr >= 0
-    // (tension 1 stops the wrist on the stroke end), kWeakTension * pwr below (a slack end that
-    // runs on and settles back; not -1, which would make the stroke speed up into its end).
+    // (tension 1 stops the wrist on the stroke end); negative tension is not used, since a
+    // slack spline makes the stroke speed up into its end, the opposite of a weak movement.
     // Bias with KB's sign convention (b > 0 overshoots): bias = -pwr, so that powerful strokes
     // overshoot less and weak ones more.
-    p.tension = expr.pwr >= 0.0 ? expr.pwr : kWeakTension * expr.pwr;
+    p.tension = std::max(expr.pwr, 0.0);
     p.bias = -expr.pwr;
   }
   return p;
@@ -160,7 +174,8 @@ std::vector<AnimationFrame> interpolate(const MotorPlan& plan, const Skeleton& s
       tracks[s].times.push_back(k.t);
     }
     tracks[s].spline = TcbSpline(std::move(keys));
-    tracks[s].strokes = strokeSpans(plan.track[s]);
+    tracks[s].phases = phaseSpans(plan.track[s]);
+    tracks[s].stroke_ends = strokeEnds(plan.track[s]);
   }
 
   const int count = static_cast<int>(std::ceil(duration * fps - 1e-9));

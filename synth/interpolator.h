@@ -1,6 +1,6 @@
 // Interpolator (§4, §5.3): in-between frames at the animation rate. Each wrist's position follows
 // a Kochanek–Bartels spline through its timed keys (continuity min(flt, 0); at stroke-end keys
-// tension pwr (0.75 pwr below 0) and bias -pwr, see WristTcb and docs/design.md "FLT", "PWR"),
+// tension max(pwr, 0) and bias -pwr, see WristTcb and docs/design.md "FLT", "PWR"),
 // re-timed over strokes by power and smoothed in time by high fluidity; hand
 // orientations are slerped, hand shapes and swivel angles blended with an ease curve; the arm is
 // solved by IK every frame; ADDNOISE adds smooth seeded noise on holds.
@@ -22,11 +22,11 @@ namespace gesturelab::synth {
 //  - continuity = min(flt, 0) at every key: KB continuity -1 gives corners (jerky), 0 the smooth
 //    Catmull-Rom case; positive continuity would give "inverted corners", a velocity jump again,
 //    so positive fluidity acts through the rest phases, the transitions and fluidSmoothing.
-//  - at stroke-end keys, tension = pwr for pwr >= 0 and kWeakTension * pwr below, bias = -pwr:
-//    tension 1 stops the wrist exactly on the stroke end, a slack end (tension < 0) lets a weak
-//    stroke run on and settle back; KB's bias > 0 is overshoot, so the sign makes power reduce
-//    overshoot as §5.3 says; other keys keep tension = bias = 0.
-inline constexpr double kWeakTension = 0.75;
+//  - at stroke-end keys, tension = max(pwr, 0) and bias = -pwr: tension 1 stops the wrist
+//    exactly on the stroke end, and KB's bias > 0 is overshoot, so the sign makes power reduce
+//    overshoot as §5.3 says (a weak stroke runs on past its end and settles back during the
+//    hold); negative tension is not used, a slack spline speeds the stroke up into its end;
+//    other keys keep tension = bias = 0.
 struct WristTcb {
   double tension = 0, continuity = 0, bias = 0;
 };
@@ -34,13 +34,14 @@ WristTcb wristTcb(const Expressivity& expr, FrameType key_type);
 
 // Power's velocity profile (§5.3 "higher acceleration and deceleration magnitudes", §5.4 "rapid
 // acceleration and deceleration between gesture phases"): the time u in [0,1] through a whole
-// stroke (stroke-start key to stroke-end key, pass-through keys inside it included) is re-timed as
-// w(u) = u - a sin(2 pi u) / (2 pi): slow out of the stroke start, fast in its middle, braking
-// into its end. a = 0.8 max(0, pwr): 0 (the spline's own timing) for pwr <= 0, up to 0.8
-// (strong). Weak power has kinematics of its own elsewhere: slower strokes (strokeFittsB), more
-// overshoot (the bias) and a relaxed hand (docs/design.md "PWR"); a < 0 would raise the peak
-// acceleration. w(0) = 0, w(1) = 1, w' > 0 for a < 1; preparation, holds and retractions keep
-// the spline's timing; the path itself is unchanged.
+// phase (the span between two phase-boundary keys: stroke starts and ends, rest keys, the keys
+// of a hold; pass-through keys inside a stroke or retraction included) is re-timed as
+// w(u) = u - a sin(2 pi u) / (2 pi): slow out of the phase's first key, fast in its middle,
+// braking into its end. a = 0.8 max(0, pwr): 0 (the spline's own timing) for pwr <= 0, up to
+// 0.8 (strong). Weak power has kinematics of its own elsewhere: slower strokes and preparations
+// (strokeFittsB, preparationDuration), more overshoot (the bias) and a relaxed hand
+// (docs/design.md "PWR"); a < 0 would raise the peak acceleration. w(0) = 0, w(1) = 1, w' > 0
+// for a < 1; the path itself is unchanged.
 double powerProfileAmount(double pwr);
 
 // High fluidity (docs/design.md "FLT"): the wrist path is smoothed in time, each frame's target

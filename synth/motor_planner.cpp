@@ -241,9 +241,13 @@ MotorPlan buildMotorPlan(const GesturePlan& plan, const GesturePrototype& rest,
       std::vector<PhaseSpan> phases;
       // A stroke slower than the generic one (tmp < 0, weak power) starts no earlier than the
       // preparation from the hand's last key can reach it in its own time: it is shortened,
-      // down to the generic stroke duration, rather than rushing the preparation.
+      // down to the generic stroke duration, rather than rushing the preparation. (Weak power's
+      // slower preparation is left out here: the slow stroke comes first, the preparation is as
+      // slow as the time left allows.)
+      Expressivity firm = expr;
+      firm.pwr = std::max(0.0, expr.pwr);
       const double reachable =
-          track.back().t + preparationDuration(k, track.back().pose.target, agent, expr);
+          track.back().t + preparationDuration(k, track.back().pose.target, agent, firm);
       const double t_ss_hand =
           std::max(t_ss, std::min(reachable, g.stroke_end - g.nominal_stroke_duration));
       prepare(track, k, t_ss_hand, mt, phases);

@@ -158,7 +158,7 @@ double preparationDuration(const GestureKeys& g, const glm::dvec3& from, const A
     t += fittsTime(agent, b, glm::length(g.frames[i].target - p));
     p = g.frames[i].target;
   }
-  return t * transitionStretch(expr.flt);
+  return t * transitionStretch(expr.flt) * (1.0 + kWeakStrokeSlowdown * std::max(0.0, -expr.pwr));
 }
 
 RepeatTiming repeatTiming(const GestureKeys& g, double amplitude, const AgentProfile& agent,

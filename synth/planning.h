@@ -20,8 +20,8 @@ inline constexpr double kMinHold = 0.08;         // s: a stroke end is held at l
 inline constexpr double kMinPreparation = 0.12;  // s: the shortest preparation we accept
 
 // docs/design.md "PWR", weak power (pwr < 0), each scaled by -pwr:
-// the stroke segments' Fitts slope grows by this fraction (a weak stroke takes longer, so its
-// peak acceleration is lower; the stroke end stays on the accent);
+// the Fitts time of strokes and preparations grows by this fraction (a weak movement takes
+// longer, so its peak acceleration is lower; the stroke end stays on the accent);
 inline constexpr double kWeakStrokeSlowdown = 0.4;
 // non-fixed hand shapes blend towards this relaxed hand (thumb .. little finger: slightly
 // curled, more towards the little finger);
@@ -110,7 +110,7 @@ double strokeFittsB(const AgentProfile& agent, const Expressivity& expr);
 // Durations of the phases of a concretized gesture, seconds.
 // Stroke: sum over the stroke's key segments with strokeFittsB (only the stroke is sped up by the
 // stroke accent). Preparation: from `from` to the first frame, then the pre-stroke
-// frames, with plain b, times transitionStretch(flt).
+// frames, with plain b, times transitionStretch(flt) and 1 + kWeakStrokeSlowdown * max(0, -pwr).
 double strokeDuration(const GestureKeys& g, const AgentProfile& agent, const Expressivity& expr);
 double preparationDuration(const GestureKeys& g, const glm::dvec3& from, const AgentProfile& agent,
                            const Expressivity& expr);
