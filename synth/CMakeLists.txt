@@ -22,6 +22,7 @@ add_library(gesturelab_synth
   planning.cpp
   gesture_planner.cpp
   motor_planner.cpp
+  idle.cpp
   interpolator.cpp
   synthesize.cpp
   features.cpp

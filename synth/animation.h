@@ -37,6 +37,7 @@ struct AnimationFrame {
   glm::dvec3 wrist[2]{}, elbow[2]{}, shoulder[2]{};  // [0] right, [1] left; metres, world
   double hand_closure[2]{0, 0};                      // 0 open .. 1 fist (mean finger curl)
   FingerCurl curl[2]{};                              // per finger
+  double blink = 0;  // eyelid closure, 0 open .. 1 closed (idle motion, synth/idle.h)
 };
 
 struct Animation {

@@ -110,7 +110,8 @@ json animationToJson(const Animation& anim) {
                       {"hand_closure_r", f.hand_closure[0]},
                       {"hand_closure_l", f.hand_closure[1]},
                       {"finger_curl_r", f.curl[0]},
-                      {"finger_curl_l", f.curl[1]}});
+                      {"finger_curl_l", f.curl[1]},
+                      {"blink", f.blink}});
   }
   j["frames"] = frames;
   return j;
@@ -181,6 +182,11 @@ Animation animationFromJson(const json& j, const std::string& file) {
       fr.hand_closure[1] = f.at("hand_closure_l").get<double>();
       if (f.contains("finger_curl_r")) fr.curl[0] = f["finger_curl_r"].get<FingerCurl>();
       if (f.contains("finger_curl_l")) fr.curl[1] = f["finger_curl_l"].get<FingerCurl>();
+      // Eyelid closure; files written before it existed have open eyes.
+      fr.blink = f.value("blink", 0.0);
+      if (!(fr.blink >= 0.0 && fr.blink <= 1.0))
+        throw SynthError("frames[" + std::to_string(a.frames.size()) +
+                         "].blink = " + std::to_string(fr.blink) + " is outside [0, 1]");
       if (f.contains("joints")) {
         const json& joints = f["joints"];
         fr.euler.assign(a.skeleton.joints.size(), glm::dvec3(0.0));

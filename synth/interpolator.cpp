@@ -71,7 +71,8 @@ glm::dvec3 holdNoise(double t, double u, double amplitude, double frequency, std
 
 std::vector<AnimationFrame> interpolate(const MotorPlan& plan, const Skeleton& skeleton,
                                         const AgentProfile& agent, const Expressivity& expr,
-                                        int fps, double duration, std::uint64_t seed) {
+                                        int fps, double duration, std::uint64_t seed,
+                                        const IdlePlan& idle) {
   const Side sides[2] = {Side::Right, Side::Left};
   const char* wrist_name[2] = {"r_wrist", "l_wrist"};
   const char* elbow_name[2] = {"r_elbow", "l_elbow"};
@@ -120,6 +121,15 @@ std::vector<AnimationFrame> interpolate(const MotorPlan& plan, const Skeleton& s
     const double t = static_cast<double>(f) / fps;
     AnimationFrame frame;
     frame.t = t;
+    {
+      // Idle motion (docs/design.md "Idle motion"): head, neck and clavicles, and the eyelids;
+      // the arm IK then starts from the shoulders where the clavicles put them.
+      const IdlePose still = idleAt(idle, t);
+      applyIdle(skeleton, still, pose);
+      frame.blink = still.blink;
+      world = forwardKinematics(skeleton, pose);
+      for (int s = 0; s < 2; ++s) chain[s].shoulder = world[shoulder_j[s]];
+    }
     for (int s = 0; s < 2; ++s) {
       const std::vector<TimedKey>& track = plan.track[s];
       const std::vector<double>& times = tracks[s].times;

@@ -10,6 +10,7 @@
 
 #include "synth/agent.h"
 #include "synth/animation.h"
+#include "synth/idle.h"
 #include "synth/motor_planner.h"
 #include "synth/skeleton.h"
 
@@ -40,10 +41,13 @@ WristTcb wristTcb(const Expressivity& expr, FrameType key_type);
 double powerProfileAmount(double pwr);
 double powerProfile(double u, double a);
 
-// Frames k = 0 .. ceil(duration * fps) - 1 at t = k / fps.
+// Frames k = 0 .. ceil(duration * fps) - 1 at t = k / fps. Each frame first takes the idle
+// motion of `idle` at its time (synth/idle.h: neck, head, clavicles and the eyelids' `blink`),
+// then poses the arms from the shoulders where that motion puts them.
 std::vector<AnimationFrame> interpolate(const MotorPlan& plan, const Skeleton& skeleton,
                                         const AgentProfile& agent, const Expressivity& expr,
-                                        int fps, double duration, std::uint64_t seed);
+                                        int fps, double duration, std::uint64_t seed,
+                                        const IdlePlan& idle);
 
 // Smooth, seeded noise for one hold segment, metres: zero at u = 0 and u = 1 (so the spline's
 // keys are still met), a sum of two sinusoids per axis with seeded phases.

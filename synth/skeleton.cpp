@@ -279,8 +279,9 @@ glm::dvec3 matrixToEulerZXY(const glm::dmat3& m) {
 //   the rest +z to the bend direction, so the elbow hinge is the upper arm's local x axis;
 //   elbow local = Rx(-flexion) (a positive flexion swings the forearm from -y towards +z in the
 //   upper arm's frame, i.e. forwards in the rest pose, for both arms);
-//   forearm world F = S Rx(-flexion); wrist local = F^T hand_world; clavicle local = identity;
-//   shoulder local = (clavicle world)^T S.
+//   forearm world F = S Rx(-flexion); wrist local = F^T hand_world; the clavicle keeps the
+//   local rotation `pose` already has (identity at rest; synth/idle.h raises it with breathing)
+//   and the shoulder joint is where it puts it; shoulder local = (clavicle world)^T S.
 // Straight arm (sin(flexion) < 1e-9): the bend direction is undefined; we keep the previous
 // upper-arm frame's z axis (pose.local as given), falling back to world +z, then +y, each
 // projected perpendicular to u. Elbow twist is carried by the wrist's local rotation.
@@ -295,7 +296,6 @@ void setArmPose(const Skeleton& skel, Pose& pose, Side side, const glm::dvec3& e
   const auto ci = static_cast<std::size_t>(clav), si = static_cast<std::size_t>(shoulder),
              ei = static_cast<std::size_t>(elb), wi = static_cast<std::size_t>(wr);
 
-  pose.local[ci] = glm::dmat3(1.0);
   std::vector<glm::dmat3> rot;
   const std::vector<glm::dvec3> pos = forwardKinematics(skel, pose, &rot);
   const glm::dmat3& clav_world = rot[ci];

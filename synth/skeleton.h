@@ -47,10 +47,11 @@ glm::dvec3 matrixToEulerZXY(const glm::dmat3& m);
 
 enum class Side { Right, Left };
 
-// Sets the clavicle/shoulder/elbow/wrist local rotations of one arm so that forward kinematics
-// puts the elbow and wrist at the given world positions (which must be consistent with the arm's
-// bone lengths) and the hand at world orientation `hand_world` (columns: the hand's rest-frame
-// axes expressed in world coordinates).
+// Sets the shoulder/elbow/wrist local rotations of one arm so that forward kinematics puts the
+// elbow and wrist at the given world positions (which must be consistent with the arm's bone
+// lengths, measured from the shoulder joint where the pose's trunk and clavicle rotations put
+// it) and the hand at world orientation `hand_world` (columns: the hand's rest-frame axes
+// expressed in world coordinates). The clavicle's local rotation is left as `pose` has it.
 void setArmPose(const Skeleton& skel, Pose& pose, Side side, const glm::dvec3& elbow,
                 const glm::dvec3& wrist, const glm::dmat3& hand_world);
 

@@ -1,6 +1,7 @@
 #include "synth/synthesize.h"
 
 #include "synth/gesture_planner.h"
+#include "synth/idle.h"
 #include "synth/interpolator.h"
 #include "synth/motor_planner.h"
 #include "synth/sectors.h"
@@ -37,8 +38,10 @@ Animation synthesize(const Apml& apml, const SpeechTiming& speech, const Lexicon
   const GesturePlan plan = planGestures(apml, speech, lexicon, agent, expr);
   const MotorPlan motor = buildMotorPlan(plan, lexicon.rest(), agent, expr, speech.duration);
   anim.gestures = motor.gestures;
-  anim.frames =
-      interpolate(motor, anim.skeleton, agent, expr, options.fps, speech.duration, options.seed);
+  // Idle motion: from the utterance and the seed only, never the expressivity (synth/idle.h).
+  const IdlePlan idle = planIdle(speech, anim.word_accents, speech.duration, options.seed);
+  anim.frames = interpolate(motor, anim.skeleton, agent, expr, options.fps, speech.duration,
+                            options.seed, idle);
   return anim;
 }
 

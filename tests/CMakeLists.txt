@@ -28,6 +28,7 @@ add_executable(synth_tests
   synth/sync_test.cpp
   synth/manipulation_test.cpp
   synth/json_test.cpp
+  synth/idle_test.cpp
 )
 target_link_libraries(synth_tests PRIVATE gesturelab::synth GTest::gtest_main GTest::gmock gesturelab::options)
 gesturelab_test_data(synth_tests)

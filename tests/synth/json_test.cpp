@@ -8,6 +8,7 @@
 
 #include "synth/export.h"
 #include "synth/features.h"
+#include "tests/synth/error_expect.h"
 #include "tests/synth/test_support.h"
 
 namespace gesturelab::synth {
@@ -48,7 +49,8 @@ TEST(AnimationJson, HasTheContractFields) {
 }
 
 TEST(AnimationJson, RoundTripsThroughAFile) {
-  const Animation a = sample();
+  Animation a = sample();
+  for (size_t i = 0; i < a.frames.size(); i += 7) a.frames[i].blink = 1.0 / (1.0 + double(i));
   const fs::path dir = fs::temp_directory_path() / "gesturelab_json_test";
   fs::create_directories(dir);
   const std::string path = (dir / "a.json").string();
@@ -62,6 +64,7 @@ TEST(AnimationJson, RoundTripsThroughAFile) {
       EXPECT_EQ(b.frames[i].elbow[s], a.frames[i].elbow[s]);
       EXPECT_EQ(b.frames[i].hand_closure[s], a.frames[i].hand_closure[s]);
     }
+    EXPECT_EQ(b.frames[i].blink, a.frames[i].blink);
     ASSERT_EQ(b.frames[i].euler.size(), a.frames[i].euler.size());
     for (size_t k = 0; k < a.frames[i].euler.size(); ++k)
       EXPECT_EQ(b.frames[i].euler[k], a.frames[i].euler[k]);
@@ -71,6 +74,25 @@ TEST(AnimationJson, RoundTripsThroughAFile) {
   for (size_t i = 0; i < fa.size(); ++i)
     EXPECT_DOUBLE_EQ(fa[i].second, fb[i].second) << fa[i].first;
   fs::remove_all(dir);
+}
+
+TEST(AnimationJson, BlinkIsOptionalAndChecked) {
+  const Animation a = sample();
+  nlohmann::json j = animationToJson(a);
+  for (const auto& f : j.at("frames")) EXPECT_TRUE(f.contains("blink"));
+  // A file written before the field existed reads with open eyes.
+  for (auto& f : j["frames"]) f.erase("blink");
+  const Animation old = animationFromJson(j, "old.json");
+  ASSERT_EQ(old.frames.size(), a.frames.size());
+  for (const AnimationFrame& f : old.frames) EXPECT_EQ(f.blink, 0.0);
+  // Out of range: an error naming the file, the frame and the field.
+  for (const double bad : {-0.1, 1.5}) {
+    j["frames"][3]["blink"] = bad;
+    const SynthError e =
+        testing::expectSynthError([&] { animationFromJson(j, "bad.json"); }, "blink out of range");
+    EXPECT_EQ(e.location().file, "bad.json");
+    EXPECT_NE(e.message().find("frames[3].blink"), std::string::npos) << e.what();
+  }
 }
 
 TEST(AnimationJson, ErrorsNameTheFileAndChangeNothing) {
