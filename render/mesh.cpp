@@ -301,8 +301,12 @@ Mannequin MannequinBuilder::build() {
   for (const double sx : {-1.0, 1.0}) {
     const std::string side = sx < 0 ? "r_" : "l_";
     const dvec3 eye = face(sx * 0.030 * hs, 0.026 * hs) - dvec3(0, 0, 0.006 * hs);
-    part(side + "eye", "head", Material::EyeWhite).sphere(eye, 0.0112 * hs, 8, 5);
-    part(side + "pupil", "head", Material::Pupil)
+    const double eye_r = 0.0112 * hs;
+    const Attachment lid = sx < 0 ? Attachment::RightEye : Attachment::LeftEye;
+    // The lids meet 40% of the eye's radius below its centre: a blink is mostly the upper lid.
+    out_.eye_pivot[sx < 0 ? 0 : 1] = glm::vec3(eye - dvec3(0, 0.4 * eye_r, 0) - pos("head"));
+    part(side + "eye", "head", Material::EyeWhite, lid).sphere(eye, eye_r, 8, 5);
+    part(side + "pupil", "head", Material::Pupil, lid)
         .sphere(eye + dvec3(0.0012 * sx, 0, 0.0075) * hs, 0.0054 * hs, 6, 4);
     part(side + "brow", "head", Material::Hair)
         .capsule(face(sx * 0.016 * hs, 0.047 * hs) - dvec3(0, 0, 0.002 * hs),
@@ -340,7 +344,7 @@ void MannequinBuilder::arm(synth::Side side) {
   const double s = std::abs(shoulder.x) / 0.18;
 
   // The shoulder cap is a sphere about the shoulder joint, which the arm's rotation leaves as it
-  // is: it rides on the clavicle (with the trunk in the renderer's static layer).
+  // is: it rides on the clavicle (which breathing raises; in the renderer's arm layer).
   part(p + "shoulder", p + "clavicle", Material::Sleeve).sphere(shoulder, 0.058 * s, 20, 14);
   part(p + "upper_arm", p + "shoulder", Material::Sleeve)
       .capsule(shoulder, elbow, 0.047 * s, 0.040 * s, 14, 2);

@@ -42,6 +42,8 @@ enum class Attachment : std::uint8_t {
   Joint,        // rigidly with `joint`
   Mouth,        // with `joint` (the head), scaled vertically about Mannequin::mouth_centre by
                 // the mouth opening (see BodyRenderer::render)
+  RightEye,     // with `joint` (the head), scaled vertically about Mannequin::eye_pivot[0] by
+  LeftEye,      // the eyelid closure (AnimationFrame::blink), [1] for the left eye
   WristMarker,  // with `joint` (a wrist); drawn only in the flat test mode, over everything
 };
 
@@ -70,6 +72,9 @@ struct PartMesh {
 struct Mannequin {
   std::vector<PartMesh> parts;
   glm::vec3 mouth_centre{0.0f};  // head joint's rest frame, metres: the pivot of the mouth scale
+  // Head joint's rest frame, metres: the pivots of the eyes' vertical scale ([0] right, [1]
+  // left), on the lower lid line, so that a blink looks like the upper lid coming down.
+  glm::vec3 eye_pivot[2]{};
   int head_joint = -1;
   std::size_t triangleCount() const;  // all parts, wrist markers included
 };
@@ -77,7 +82,8 @@ struct Mannequin {
 // Builds the mannequin for `skeleton` (Skeleton::build's joint names; the proportions follow the
 // rest offsets: trunk heights, shoulder width, arm and finger lengths). Parts: "trousers" (on the
 // pelvis), "shirt" (one trunk skinned over pelvis, spine and chest), "neck", "head", "hair", and
-// on the +z face "r_/l_eye", "r_/l_pupil", "r_/l_brow", "nose" and "mouth"; per side ("r_",
+// on the +z face "r_/l_eye" and "r_/l_pupil" (Attachment::RightEye / LeftEye), "r_/l_brow",
+// "nose" and "mouth"; per side ("r_",
 // "l_"): "shoulder" cap (on the clavicle), "upper_arm", "forearm", "wrist", "palm", the
 // phalanges named after their joints ("r_thumb1".."r_pinky3": five fingers of three phalanges)
 // and "wrist_marker". Throws RenderError when a joint it needs is missing.

@@ -1,14 +1,17 @@
 // BodyRenderer: OpenGL 3.3 core. One interleaved vertex buffer, uploaded once, holds every part
 // of the mannequin in rest-pose world coordinates, with two slots per vertex (which skinning
 // matrices; rigid parts use one twice) and a material (which palette entry). A frame uploads the
-// slots' matrices (one uniform array: one per joint plus the mouth) and draws the body, and in
-// the flat test mode the wrist markers without depth test.
+// slots' matrices (one uniform array: one per joint plus the mouth and the two eyes) and draws
+// the body, and in the flat test mode the wrist markers without depth test.
 // Rendering goes to a multisample FBO, is blit-resolved into a single-sample FBO and read back
-// with glReadPixels straight into the caller's image. The trunk and head are drawn once into a
-// cached static layer (colour and depth) while they do not move; a frame then copies that layer
-// back under the screen rectangles of the arms and the mouth (this frame's and the last), draws
-// those parts over it and resolves only those rectangles. Index order is static parts, mouth and
-// arms, markers, so both ways draw the same triangles in the same order (the same pixels). The
+// with glReadPixels straight into the caller's image. The trunk (pelvis, spine and chest parts)
+// is drawn once into a cached static layer (colour and depth) while it does not move; a frame
+// then copies that layer back under the screen rectangles of the head (neck, face, mouth, eyes)
+// and of each arm (shoulder cap to fingertips), this frame's and the last, draws those parts
+// over it and resolves only those rectangles. Idle motion moves the head and the clavicles every
+// frame but never the trunk (docs/design.md "Idle motion"), so the layer stays valid. Index order
+// is static parts, head and arms, markers, so both ways draw the same triangles in the same
+// order (the same pixels). The
 // projection is mirrored vertically (and the front-face winding with it) so that GL's bottom-up
 // rows come back with row 0 at the image top, with no copy.
 #include "render/renderer.h"
@@ -68,6 +71,8 @@ constexpr std::array<Rgb, kMaterialCount> kFlatPalette = {{
 
 // The mouth's vertical scale at mouth_open = 0 (closed lips: a thin dark line).
 constexpr double kMouthClosedScale = 0.2;
+// The eyes' vertical scale at blink = 1 (shut lids: a thin line of the eye left).
+constexpr double kEyeShutScale = 0.1;
 
 const char* kVertexShader = R"(
 layout(location = 0) in vec3 a_position;
@@ -217,11 +222,11 @@ Rect unite(const Rect& a, const Rect& b) {
   return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
 }
 
-// Which pass draws a part: the cached static layer (trunk, head), or every frame (see
-// RenderOptions::cache_static_layer). The mouth and each arm are bounded separately so that the
+// Which pass draws a part: the cached static layer (the trunk), or every frame (see
+// RenderOptions::cache_static_layer). The head and each arm are bounded separately so that the
 // rectangles restored and resolved per frame stay small (an arm's hangs beside the trunk).
-enum class Layer : std::uint8_t { Static, Mouth, RightArm, LeftArm };
-constexpr std::array<Layer, 3> kMovingLayers = {Layer::Mouth, Layer::RightArm, Layer::LeftArm};
+enum class Layer : std::uint8_t { Static, Head, RightArm, LeftArm };
+constexpr std::array<Layer, 3> kMovingLayers = {Layer::Head, Layer::RightArm, Layer::LeftArm};
 
 // Positions are in rest-pose world coordinates; slot k's matrix maps them to posed world
 // coordinates (see skinMatrix).
@@ -242,17 +247,20 @@ glm::dmat4 skinMatrix(const glm::dmat3& rot, const glm::dvec3& pos, const glm::d
   return m;
 }
 
-// The layer of each joint: the arms are the shoulder joints and everything below them
-// (parents come before children); every other joint is static.
+// The layer of each joint: the head is the neck joint and everything below it, the arms the
+// clavicles and everything below them (parents come before children); every other joint (the
+// trunk: pelvis, spine, chest) is static.
 std::vector<Layer> jointLayers(const synth::Skeleton& skeleton) {
   const int joints = static_cast<int>(skeleton.joints.size());
   std::vector<Layer> layer_of(static_cast<std::size_t>(joints), Layer::Static);
   for (int j = 0; j < joints; ++j) {
     const synth::Joint& joint = skeleton.joints[static_cast<std::size_t>(j)];
     Layer& l = layer_of[static_cast<std::size_t>(j)];
-    if (joint.name == "r_shoulder")
+    if (joint.name == "neck")
+      l = Layer::Head;
+    else if (joint.name == "r_clavicle")
       l = Layer::RightArm;
-    else if (joint.name == "l_shoulder")
+    else if (joint.name == "l_clavicle")
       l = Layer::LeftArm;
     else if (joint.parent >= 0)
       l = layer_of[static_cast<std::size_t>(joint.parent)];
@@ -294,11 +302,11 @@ struct BodyRenderer::Impl {
   RenderOptions options;
   Mannequin mannequin;
   int samples = 1;
-  // Indices: the static layer's parts, then the mouth's and the arms' (together: the body, in
+  // Indices: the static layer's parts, then the head's and the arms' (together: the body, in
   // the mannequin's part order), then the wrist markers.
   GLsizei static_count = 0, dynamic_count = 0, marker_count = 0;
   GLint u_model = -1;
-  int slot_count = 0;  // joints + the mouth
+  int slot_count = 0;  // joints + the mouth + the two eyes (kMouthSlot, kEyeSlot)
   glm::dmat4 view_proj{1.0};
   struct PartBox {
     std::vector<std::size_t> slots;  // every slot its vertices reference
@@ -376,6 +384,8 @@ struct BodyRenderer::Impl {
 
   // render()'s steps (see their definitions).
   static void poseSlots(Impl& d, const synth::AnimationFrame& frame, double mouth_open);
+  // The extra slots after the joints' (slot index = joint count + these).
+  static constexpr int kMouthSlot = 0, kEyeSlot[2] = {1, 2}, kExtraSlots = 3;
   static bool useStaticLayer(Impl& d, bool& rebuilt);
   static void drawMarkers(const Impl& d);
   static void drawLayered(Impl& d, GLuint work, bool rebuilt);
@@ -498,7 +508,11 @@ void BodyRenderer::Impl::buildGeometry(Impl& d) {
         v.normal[c] = part.normals[i][c];
       }
       if (part.attachment == Attachment::Mouth) {
-        v.slot_a = v.slot_b = static_cast<std::uint8_t>(joints);
+        v.slot_a = v.slot_b = static_cast<std::uint8_t>(joints + kMouthSlot);
+      } else if (part.attachment == Attachment::RightEye ||
+                 part.attachment == Attachment::LeftEye) {
+        const int eye = part.attachment == Attachment::RightEye ? 0 : 1;
+        v.slot_a = v.slot_b = static_cast<std::uint8_t>(joints + kEyeSlot[eye]);
       } else if (!part.skin.empty()) {
         const SkinWeight& sw = part.skin[i];
         v.slot_a = toSlot(sw.joint_a);
@@ -515,8 +529,9 @@ void BodyRenderer::Impl::buildGeometry(Impl& d) {
       reference(v.slot_a);
       if (v.weight_b > 0) reference(v.slot_b);
     }
-    if (part.attachment == Attachment::Mouth) {
-      box.layer = Layer::Mouth;
+    if (part.attachment == Attachment::Mouth || part.attachment == Attachment::RightEye ||
+        part.attachment == Attachment::LeftEye) {
+      box.layer = Layer::Head;
     } else {
       box.layer = Layer::Static;
       for (const std::size_t slot : box.slots) {
@@ -648,7 +663,7 @@ BodyRenderer::BodyRenderer(const synth::Skeleton& skeleton, const RenderOptions&
   d.options = options;
   d.mannequin = buildMannequin(skeleton);
   const int joints = static_cast<int>(skeleton.joints.size());
-  d.slot_count = joints + 1;
+  d.slot_count = joints + Impl::kExtraSlots;
   if (d.slot_count > 255) throw RenderError("skeleton", "too many joints for the renderer");
   Impl::createContext(d);
   Impl::buildProgram(d);
@@ -666,7 +681,7 @@ BodyRenderer::~BodyRenderer() = default;
 namespace {
 
 // Throws RenderError unless `frame` has one finite rotation per joint of a `joints`-joint
-// skeleton and a finite root, and mouth_open is in [0, 1].
+// skeleton and a finite root, and mouth_open and frame.blink are in [0, 1].
 void validateFrame(const synth::AnimationFrame& frame, double mouth_open, std::size_t joints) {
   if (frame.euler.size() != joints) {
     throw RenderError("animation frame", "at t=" + std::to_string(frame.t) + " has " +
@@ -676,6 +691,10 @@ void validateFrame(const synth::AnimationFrame& frame, double mouth_open, std::s
   }
   if (!std::isfinite(mouth_open) || mouth_open < 0.0 || mouth_open > 1.0) {
     throw RenderError("mouth opening", std::to_string(mouth_open) + " is outside [0, 1]");
+  }
+  if (!std::isfinite(frame.blink) || frame.blink < 0.0 || frame.blink > 1.0) {
+    throw RenderError("animation frame", "at t=" + std::to_string(frame.t) + " has blink " +
+                                             std::to_string(frame.blink) + " outside [0, 1]");
   }
   const auto finite = [](const glm::dvec3& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
@@ -727,7 +746,8 @@ std::size_t mergeOverlapping(std::span<Rect> regions, std::size_t n) {
 
 // Poses the slots: forward kinematics of the frame into d.skin (rest-pose world -> posed world
 // per joint), the mouth slot as the head's transform after a vertical scale about the mouth
-// centre (rest world) by mouth_open, and their single-precision copies in d.models.
+// centre (rest world) by mouth_open, each eye's likewise about its pivot by the eyelid closure
+// frame.blink (1 - blink (1 - kEyeShutScale)), and their single-precision copies in d.models.
 void BodyRenderer::Impl::poseSlots(Impl& d, const synth::AnimationFrame& frame, double mouth_open) {
   const std::size_t joints = d.skeleton.joints.size();
   for (std::size_t j = 0; j < joints; ++j)
@@ -737,11 +757,19 @@ void BodyRenderer::Impl::poseSlots(Impl& d, const synth::AnimationFrame& frame, 
   for (std::size_t j = 0; j < joints; ++j)
     d.skin[j] = skinMatrix(d.world_rot[j], pos[j], d.rest[j]);
   const auto head = static_cast<std::size_t>(d.mannequin.head_joint);
-  const glm::dvec3 c = d.rest[head] + glm::dvec3(d.mannequin.mouth_centre);
-  const double sy = kMouthClosedScale + (1.0 - kMouthClosedScale) * mouth_open;
-  d.skin[joints] = d.skin[head] * glm::translate(glm::dmat4(1.0), c) *
-                   glm::scale(glm::dmat4(1.0), glm::dvec3(1.0, sy, 1.0)) *
-                   glm::translate(glm::dmat4(1.0), -c);
+  // The head's transform after a vertical scale by sy about `pivot` (head joint's rest frame).
+  const auto squash = [&](const glm::vec3& pivot, double sy) {
+    const glm::dvec3 c = d.rest[head] + glm::dvec3(pivot);
+    return d.skin[head] * glm::translate(glm::dmat4(1.0), c) *
+           glm::scale(glm::dmat4(1.0), glm::dvec3(1.0, sy, 1.0)) *
+           glm::translate(glm::dmat4(1.0), -c);
+  };
+  d.skin[joints + kMouthSlot] =
+      squash(d.mannequin.mouth_centre, kMouthClosedScale + (1.0 - kMouthClosedScale) * mouth_open);
+  for (int eye = 0; eye < 2; ++eye) {
+    d.skin[joints + static_cast<std::size_t>(kEyeSlot[eye])] =
+        squash(d.mannequin.eye_pivot[eye], 1.0 - frame.blink * (1.0 - kEyeShutScale));
+  }
   for (std::size_t k = 0; k < d.skin.size(); ++k) d.models[k] = glm::mat4(d.skin[k]);
 }
 
@@ -781,7 +809,7 @@ void BodyRenderer::Impl::drawMarkers(const Impl& d) {
 }
 
 // A layered frame into `work`, resolved into d.fbo: restores the layer (colour and depth) under
-// the mouth's and each arm's rectangle, now and last frame's, overlapping ones merged (after a
+// the head's and each arm's rectangle, now and last frame's, overlapping ones merged (after a
 // rebuilt layer or any other kind of frame: everywhere), and draws the moving parts over it.
 void BodyRenderer::Impl::drawLayered(Impl& d, GLuint work, bool rebuilt) {
   const Rect full{0, 0, d.options.width, d.options.height};
@@ -817,7 +845,7 @@ void BodyRenderer::Impl::drawLayered(Impl& d, GLuint work, bool rebuilt) {
 // layer, not the background).
 void BodyRenderer::Impl::drawDirect(Impl& d, GLuint work) {
   const Rect full{0, 0, d.options.width, d.options.height};
-  const Rect body = d.screenBounds({Layer::Static, Layer::Mouth, Layer::RightArm, Layer::LeftArm});
+  const Rect body = d.screenBounds({Layer::Static, Layer::Head, Layer::RightArm, Layer::LeftArm});
   const Rect r = d.last_mode == Mode::Layered ? full : unite(body, d.last_direct);
   glBindFramebuffer(GL_FRAMEBUFFER, work);
   glEnable(GL_SCISSOR_TEST);

@@ -48,10 +48,11 @@ struct RenderOptions {
   // everything, so tests can find the hands and wrists by colour. Interior pixels have exactly
   // these colours; with samples > 1 silhouette edges are blends.
   bool flat_colour = false;
-  // The trunk and head (every part not on an arm, the mouth excepted) are drawn once into a
-  // cached layer while their joints do not move, and each frame restores that layer under the
-  // moving parts' screen rectangles and draws only the arms, hands and mouth over it. The pixels
-  // are the same as drawing every part every frame (false: what the tests compare against).
+  // The trunk (the parts on the pelvis, spine and chest) is drawn once into a cached layer
+  // while its joints do not move, and each frame restores that layer under the moving parts'
+  // screen rectangles and draws only the head (neck, face, eyes, mouth) and the arms (shoulder
+  // caps to fingertips) over it. The pixels are the same as drawing every part every frame
+  // (false: what the tests compare against).
   bool cache_static_layer = true;
   // The GL context's backend. On llvmpipe (no GPU) OSMesa and EGL give the same pixels.
   GlBackend gl_backend = GlBackend::Auto;
@@ -81,10 +82,11 @@ class BodyRenderer {
 
   // Poses the mannequin with forward kinematics of frame.euler (local ZXY Euler angles per
   // joint, synth/skeleton.h) and frame.root, opens the mouth by `mouth_open` (0 closed .. 1
-  // fully open, e.g. the speech amplitude envelope) and draws it into `out`, which is resized to
-  // width x height (its buffer is reused when it already has that size). Throws RenderError when
-  // frame.euler does not have one entry per skeleton joint, a rotation or the root is not finite,
-  // mouth_open is outside [0, 1] (or not finite), or GL reports an error.
+  // fully open, e.g. the speech amplitude envelope), closes the eyelids by frame.blink (0 open
+  // .. 1 shut) and draws it into `out`, which is resized to width x height (its buffer is
+  // reused when it already has that size). Throws RenderError when frame.euler does not have
+  // one entry per skeleton joint, a rotation or the root is not finite, mouth_open or
+  // frame.blink is outside [0, 1] (or not finite), or GL reports an error.
   void render(const synth::AnimationFrame& frame, double mouth_open, Image& out);
 
   // Pixel coordinates of a world point (metres): x right, y down, origin at the image's top-left

@@ -211,6 +211,10 @@ TEST(MannequinTest, HasEveryRequiredPartOnItsJoint) {
   expectPart("trousers", "pelvis");
   ASSERT_NE(by_name.find("shirt"), by_name.end());
   EXPECT_EQ(by_name["mouth"]->attachment, Attachment::Mouth);
+  for (const char* eye : {"r_eye", "r_pupil"})
+    EXPECT_EQ(by_name[eye]->attachment, Attachment::RightEye) << eye;
+  for (const char* eye : {"l_eye", "l_pupil"})
+    EXPECT_EQ(by_name[eye]->attachment, Attachment::LeftEye) << eye;
   EXPECT_EQ(by_name["r_wrist_marker"]->attachment, Attachment::WristMarker);
   EXPECT_EQ(by_name["r_index2"]->material, Material::HandRight);
   EXPECT_EQ(by_name["l_palm"]->material, Material::HandLeft);
@@ -432,6 +436,45 @@ TEST_F(RendererTest, MouthOpeningChangesOnlyTheFace) {
   EXPECT_GT(head.y, centre.y - 60.0);
 }
 
+TEST_F(RendererTest, BlinkClosesTheEyesAndChangesNothingElse) {
+  const Animation& a = animation("neutral");
+  AnimationFrame f = a.frames[firstStrokeEndFrame(a)];
+  f.blink = 0.0;
+  const Image open = renderFlat(f);
+  f.blink = 0.5;
+  const Image half = renderFlat(f);
+  f.blink = 1.0;
+  const Image shut = renderFlat(f);
+  const auto eye_pixels = [](const Image& img) {
+    return findColour(img, flatColour(Material::EyeWhite)).count +
+           findColour(img, flatColour(Material::Pupil)).count;
+  };
+  const int e0 = eye_pixels(open), e5 = eye_pixels(half), e1 = eye_pixels(shut);
+  EXPECT_GT(e0, 40);
+  EXPECT_LT(e5, e0);
+  EXPECT_LT(e1, e5);
+  EXPECT_LT(e1, 0.3 * e0) << "shut lids leave at most a thin line";
+  // Nothing but the eyes changes: every changed pixel lies on the eyes' row, within the face.
+  const Blob whites = findColour(open, flatColour(Material::EyeWhite));
+  int changed = 0;
+  for (int y = 0; y < open.height; ++y) {
+    for (int x = 0; x < open.width; ++x) {
+      const std::size_t i = (static_cast<std::size_t>(y) * open.width + x) * 4;
+      if (std::equal(&open.rgba[i], &open.rgba[i] + 4, &shut.rgba[i])) continue;
+      ++changed;
+      EXPECT_LE(std::abs(y + 0.5 - whites.centroid.y), 8.0) << x << "," << y;
+      EXPECT_LE(std::abs(x + 0.5 - whites.centroid.x), 25.0) << x << "," << y;
+      // Where an eye was, shut lids show the face's skin.
+      if (isColour(open, x, y, flatColour(Material::EyeWhite))) {
+        EXPECT_TRUE(isColour(shut, x, y, flatColour(Material::Skin)) ||
+                    std::abs(y + 0.5 - whites.centroid.y) < 3.0)
+            << x << "," << y;
+      }
+    }
+  }
+  EXPECT_GT(changed, 20);
+}
+
 TEST_F(RendererTest, SameFrameGivesIdenticalPixels) {
   const Animation& a = animation("spc+1");
   const std::size_t k = firstStrokeEndFrame(a);
@@ -453,8 +496,9 @@ TEST_F(RendererTest, SameFrameGivesIdenticalPixels) {
 
 // Drawing every part every frame and the cached static layer give the same pixels, over a
 // whole animation whose trunk keeps still, then turns for some frames (every part drawn), stops
-// in a new pose (the layer redrawn) and turns back; a single-sampled target too (no resolve),
-// and after frames that reached further out (nothing of them may remain).
+// in a new pose (the layer redrawn) and turns back, then keeps still while the head moves, a
+// shoulder rises and the eyes blink; a single-sampled target too (no resolve), and after frames
+// that reached further out (nothing of them may remain).
 TEST(RendererLayerTest, CachedStaticLayerGivesTheSamePixelsAsDrawingEveryPart) {
   const Animation& a = animation("neutral");
   std::vector<AnimationFrame> frames = a.frames;
@@ -469,6 +513,17 @@ TEST(RendererLayerTest, CachedStaticLayerGivesTheSamePixelsAsDrawingEveryPart) {
     frames[k].euler[head].x -= 0.5 * turn;
   }
   frames.insert(frames.begin() + 45, armsSpreadFrame(a.skeleton));
+  // The head nods and turns and the eyes blink on their own throughout (idle motion), with the
+  // trunk still: only the head's and the arms' rectangles are redrawn.
+  const auto neck = static_cast<std::size_t>(a.skeleton.find("neck"));
+  const auto r_clavicle = static_cast<std::size_t>(a.skeleton.find("r_clavicle"));
+  for (std::size_t k = 40; k < frames.size(); ++k) {
+    const double u = static_cast<double>(k);
+    frames[k].euler[head] += glm::dvec3(0.08 * std::sin(0.5 * u), 0.1 * std::sin(0.3 * u), 0.0);
+    frames[k].euler[neck].x += 0.04 * std::sin(0.5 * u);
+    frames[k].euler[r_clavicle].z -= 0.03 * (1.0 + std::sin(0.2 * u));
+    frames[k].blink = k % 7 < 3 ? 0.5 * static_cast<double>(k % 7) : 0.0;
+  }
   for (const int samples : {4, 1}) {
     for (const bool flat : {false, true}) {
       SCOPED_TRACE(testing::Message() << "samples " << samples << (flat ? ", flat" : ", lit"));
@@ -567,6 +622,11 @@ TEST_F(RendererTest, InvalidInputsThrowRenderError) {
   AnimationFrame nan_frame = f;
   nan_frame.euler[3].x = std::numeric_limits<double>::infinity();
   EXPECT_THROW(flat_->render(nan_frame, 0.0, img), RenderError);
+  for (const double blink : {-0.01, 1.01, std::numeric_limits<double>::quiet_NaN()}) {
+    AnimationFrame bad_blink = f;
+    bad_blink.blink = blink;
+    EXPECT_EQ(subjectOf([&] { flat_->render(bad_blink, 0.0, img); }), "animation frame") << blink;
+  }
   // Still usable afterwards.
   flat_->render(f, 0.0, img);
   EXPECT_EQ(img.width, 640);
