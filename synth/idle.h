@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <glm/vec3.hpp>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -31,8 +32,8 @@ inline constexpr double kBreathShoulderRise = 0.004;  // m, at full inhalation
 // Blinks: onsets kBlinkMinInterval .. kBlinkMaxInterval seconds apart (uniform, seeded), the
 // first one kBlinkFirstMin .. kBlinkMaxInterval after t = 0; each lasts kBlinkDuration seconds:
 // the lids close in kBlinkClose, stay shut for kBlinkShut and open in the rest (a real blink
-// closes faster than it opens). The shut plateau is longer than half a frame at 25 fps apart,
-// so every blink shows a (nearly) closed frame.
+// closes faster than it opens). With the shut plateau, every blink sampled at 25 fps has a frame
+// within 5 ms of it, so it shows (nearly) shut lids.
 inline constexpr double kBlinkMinInterval = 2.0;  // s
 inline constexpr double kBlinkMaxInterval = 6.0;  // s
 inline constexpr double kBlinkFirstMin = 0.5;     // s
@@ -48,7 +49,7 @@ inline constexpr double kBlinkShut = 0.03;        // s
 inline constexpr double kNodLead = 0.12;                               // s
 inline constexpr double kNodRise = 0.16;                               // s
 inline constexpr double kNodDuration = 0.40;                           // s
-inline constexpr double kNodAmplitude = 4.0 * 3.14159265358979 / 180;  // rad (4 degrees)
+inline constexpr double kNodAmplitude = 4.0 * std::numbers::pi / 180;  // rad (4 degrees)
 inline constexpr double kNodAmplitudeMax = 1.2 * kNodAmplitude;        // rad
 inline constexpr double kNodNeckShare = 0.4;
 
@@ -58,7 +59,7 @@ inline constexpr double kNodNeckShare = 0.4;
 inline constexpr double kDriftMinFrequency = 0.04;  // Hz
 inline constexpr double kDriftMaxFrequency = 0.12;  // Hz
 inline constexpr glm::dvec3 kDriftAmplitude = {
-    1.0 * 3.14159265358979 / 180, 1.5 * 3.14159265358979 / 180, 0.8 * 3.14159265358979 / 180};
+    1.0 * std::numbers::pi / 180, 1.5 * std::numbers::pi / 180, 0.8 * std::numbers::pi / 180};
 
 struct Blink {
   double start = 0;  // s

@@ -124,9 +124,9 @@ std::vector<AnimationFrame> interpolate(const MotorPlan& plan, const Skeleton& s
     {
       // Idle motion (docs/design.md "Idle motion"): head, neck and clavicles, and the eyelids;
       // the arm IK then starts from the shoulders where the clavicles put them.
-      const IdlePose still = idleAt(idle, t);
-      applyIdle(skeleton, still, pose);
-      frame.blink = still.blink;
+      const IdlePose idle_pose = idleAt(idle, t);
+      applyIdle(skeleton, idle_pose, pose);
+      frame.blink = idle_pose.blink;
       world = forwardKinematics(skeleton, pose);
       for (int s = 0; s < 2; ++s) chain[s].shoulder = world[shoulder_j[s]];
     }
