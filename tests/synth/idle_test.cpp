@@ -247,7 +247,10 @@ TEST(IdleMotion, AmplitudesStayWithinTheirBounds) {
       const std::size_t neck = joint(a, "neck"), head = joint(a, "head");
       const std::size_t sh[2] = {joint(a, "r_shoulder"), joint(a, "l_shoulder")};
       const std::vector<glm::dvec3> rest = forwardKinematics(a.skeleton, restPose(a.skeleton));
+      const std::size_t trunk[] = {joint(a, "pelvis"), joint(a, "spine"), joint(a, "chest")};
       for (const AnimationFrame& f : a.frames) {
+        // The trunk keeps still (the renderer caches it while it does not move).
+        for (const std::size_t j : trunk) EXPECT_EQ(f.euler[j], glm::dvec3(0.0));
         const double nod_neck = f.euler[neck].x;
         EXPECT_GE(nod_neck, 0.0);
         EXPECT_LE(nod_neck, kNodNeckShare * kNodAmplitudeMax + 1e-12);
