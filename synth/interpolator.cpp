@@ -135,7 +135,8 @@ glm::dvec3 holdNoise(double t, double u, double amplitude, double frequency, std
 
 std::vector<AnimationFrame> interpolate(const MotorPlan& plan, const Skeleton& skeleton,
                                         const AgentProfile& agent, const Expressivity& expr,
-                                        int fps, double duration, std::uint64_t seed) {
+                                        int fps, double duration, std::uint64_t seed,
+                                        const IdlePlan& idle) {
   const Side sides[2] = {Side::Right, Side::Left};
   const char* wrist_name[2] = {"r_wrist", "l_wrist"};
   const char* elbow_name[2] = {"r_elbow", "l_elbow"};
@@ -183,10 +184,26 @@ std::vector<AnimationFrame> interpolate(const MotorPlan& plan, const Skeleton& s
   frames.reserve(count);
   Pose pose = rest;
   std::vector<glm::dvec3> world;
+  const int clavicle_j[2] = {skeleton.find("r_clavicle"), skeleton.find("l_clavicle")};
+  if (clavicle_j[0] < 0 || clavicle_j[1] < 0)
+    throw SynthError("skeleton lacks the clavicles the interpolator drives");
+  glm::dmat3 breath_clavicle[2] = {glm::dmat3(1.0), glm::dmat3(1.0)};
   for (int f = 0; f < count; ++f) {
     const double t = static_cast<double>(f) / fps;
     AnimationFrame frame;
     frame.t = t;
+    {
+      // Idle motion (docs/design.md "Idle motion"): head, neck and clavicles, and the eyelids;
+      // the arm IK then starts from the shoulders where the clavicles put them.
+      const IdlePose idle_pose = idleAt(idle, t);
+      applyIdle(skeleton, idle_pose, pose);
+      frame.blink = idle_pose.blink;
+      world = forwardKinematics(skeleton, pose);
+      for (int s = 0; s < 2; ++s) {
+        chain[s].shoulder = world[shoulder_j[s]];
+        breath_clavicle[s] = pose.local[static_cast<std::size_t>(clavicle_j[s])];
+      }
+    }
     for (int s = 0; s < 2; ++s) {
       const std::vector<TimedKey>& track = plan.track[s];
       const std::vector<double>& times = tracks[s].times;
@@ -211,7 +228,9 @@ std::vector<AnimationFrame> interpolate(const MotorPlan& plan, const Skeleton& s
       // docs/design.md "Clavicle", "Joint limits": the clavicle lifts for targets above the
       // shoulder and the IK starts from the shoulder where it puts it; the swivel keeps the
       // shoulder in its range and the wrist's rotation is clamped to its range.
+      // (On top of the breathing's rise of the clavicle.)
       const glm::dmat3 clavicle =
+          breath_clavicle[s] *
           clavicleRotation(sides[s], clavicleElevation(target.y - chain[s].shoulder.y));
       ArmChain arm_chain = chain[s];
       arm_chain.shoulder = shoulderPosition(skeleton, pose, sides[s], clavicle);
