@@ -2,7 +2,7 @@
 # Whole-command timing (target: at most 1.5x ffmpeg): `gesturelab render` (APML -> MP4: synthesis, flite, render,
 # encode) against `ffmpeg` encoding the same raw RGBA frames with the same codec settings
 # (libx264 veryfast crf 23 yuv420p, 640x480, 25 fps), alternated in one run; medians of RUNS.
-# Targets: gesturelab >= 150 frames/s, wall time <= 1.5x ffmpeg's, peak memory < 300 MB.
+# Targets: gesturelab >= 250 frames/s, wall time <= 1.5x ffmpeg's, peak memory < 300 MB.
 # `gesturelab render --gl egl` (the EGL backend instead of the default's OSMesa) is timed too.
 # Usage: render_vs_ffmpeg.sh GESTURELAB [UTTERANCE.apml] [RUNS]
 set -euo pipefail
@@ -35,7 +35,7 @@ gl_rss=$(cut -d' ' -f2 "$tmp/gl" | sort -n | tail -1)
 awk -v f="$frames" -v g="$gl_wall" -v e="$egl_wall" -v x="$ff_wall" -v m="$gl_rss" -v n="$runs" -v gs="$(tr '\n' ' ' <"$tmp/gl")" -v es="$(tr '\n' ' ' <"$tmp/egl")" -v fs="$(tr '\n' ' ' <"$tmp/ff")" 'BEGIN {
   printf "frames %d, %d runs each, alternated (wall s, max RSS kB per run)\n", f, n
   printf "  gesturelab render: %s\n  ... --gl egl:      %s\n  ffmpeg:            %s\n", gs, es, fs
-  printf "gesturelab render  median %.2f s = %.0f frames/s (target >= 150)\n", g, f / g
+  printf "gesturelab render  median %.2f s = %.0f frames/s (target >= 250)\n", g, f / g
   printf "  with --gl egl    median %.2f s = %.0f frames/s\n", e, f / e
   printf "ffmpeg (raw frames) median %.2f s\n", x
   printf "ratio %.2f (target <= 1.5)\n", g / x
