@@ -2,7 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <set>
+#include <string>
 
 #include "synth/gesture_planner.h"
 #include "synth/ik.h"
@@ -176,6 +179,43 @@ TEST(GesturePlanner, RepetitionsLandOnStressedSyllablesWithinHorizon) {
           EXPECT_TRUE(on_ladder) << name << ": repetition at " << r << " has amplitude "
                                  << rep.amplitude;
           prev = r;
+        }
+      }
+    }
+  }
+}
+
+TEST(GesturePlanner, RepetitionsSkipUnaccentedFunctionWordsAndSecondaryStress) {
+  // docs/design.md "REP": a repeat lands on an accented word's stressed syllable or on a
+  // content word's primary stress; "would", "you", "for", "me" without an accent never carry
+  // one. (On the Gurley Brown utterance at rep = +1 the deictic to herself used to repeat on
+  // "Would you".)
+  const std::set<std::string> function_words = {"would", "you", "for",  "me",  "what", "thats",
+                                                "the",   "of",  "with", "our", "just", "and"};
+  for (const std::string& name : testing::builtinUtteranceNames()) {
+    const auto& u = utterance(name);
+    std::vector<bool> accented(u.speech.words.size(), false);
+    for (const ApmlTag& tag : u.apml.tags)
+      if (tag.element == "emphasis" && tag.last_word >= 0) accented[tag.last_word] = true;
+    for (double rep : {0.0, 0.5, 1.0}) {
+      Expressivity e = defaultAgent().defaults;
+      e.rep = rep;
+      const GesturePlan plan = planGestures(u.apml, u.speech, builtinLexicon(), defaultAgent(), e);
+      for (const PlannedGesture& g : plan.gestures) {
+        for (const Repetition& r : g.repetitions) {
+          for (const Syllable& s : u.speech.syllables) {
+            if (std::abs(s.vowel_onset - r.t) > 1e-12) continue;
+            const std::string& text = u.speech.words[s.word].text;
+            std::string lower;
+            for (char c : text)
+              if (std::isalpha(static_cast<unsigned char>(c)))
+                lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+            if (accented[s.word]) continue;
+            EXPECT_EQ(s.stress, 1)
+                << name << " rep " << rep << ": repeat on secondary stress of '" << text << "'";
+            EXPECT_EQ(function_words.count(lower), 0u)
+                << name << " rep " << rep << ": repeat on the function word '" << text << "'";
+          }
         }
       }
     }
