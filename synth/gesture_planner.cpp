@@ -121,13 +121,6 @@ std::vector<PlannedGesture> selectByHandAvailability(std::vector<PlannedGesture>
   return selected;
 }
 
-// The next gesture of `gestures` that uses hand s after gesture i, or -1.
-int nextOnHand(const std::vector<PlannedGesture>& gestures, int i, int s) {
-  for (int j = i + 1; j < static_cast<int>(gestures.size()); ++j)
-    if (gestures[j].uses[s]) return j;
-  return -1;
-}
-
 // Whether a repeat of g's stroke with amplitude f, ending at t (s), has time for its return and
 // stroke after `prev` (s) plus the minimal hold; with `generic`, on the agent's generic timing
 // (spc = tmp = 0).
@@ -312,11 +305,11 @@ void scheduleRests(GesturePlan& plan, const KeyPose (&rest_pose)[2], const PlanS
       if (g.retract[s] || min_fraction >= 1.0) continue;
       // Partial retraction: the largest fraction, in steps of 0.05, whose movement towards rest
       // and on to the next gesture's first key fits before that gesture's stroke start.
-      const glm::dvec3& held = k.frames[firstRetraction(k) - 1].target;
+      const KeyPose& held = k.frames[firstRetraction(k) - 1];
       const glm::dvec3& next_first = n.keys[s].frames.front().target;
       for (double r = 0.95; r >= min_fraction - 1e-9; r -= 0.05) {
-        const glm::dvec3 via = held + r * (rest - held);
-        if (hold_end + viaTiming(agent, b, held, via, next_first).second <= stroke_start) {
+        const glm::dvec3 via = towardsRest(held, rest_pose[s], r).target;
+        if (hold_end + viaTiming(agent, b, held.target, via, next_first).second <= stroke_start) {
           g.retract[s] = true;
           g.retract_fraction[s] = r;
           break;

@@ -140,9 +140,7 @@ double holdEnd(const GesturePlan& plan, int i, int s, double last_se, int first_
   const PlannedGesture& g = plan.gestures[i];
   const GestureKeys& k = g.keys[s];
   double hold_end = last_se + postStrokeHold(mt.agent, mt.expr.flt);
-  int next = -1;
-  for (int j = i + 1; j < static_cast<int>(plan.gestures.size()) && next < 0; ++j)
-    if (plan.gestures[j].uses[s]) next = j;
+  const int next = nextOnHand(plan.gestures, i, s);
   if (!g.retract[s] && next >= 0) {
     const PlannedGesture& ng = plan.gestures[next];
     const glm::dvec3 hold_at = k.frames[first_retraction - 1].target;
@@ -204,11 +202,10 @@ void retractPartly(const GesturePlan& plan, int i, int s, int first_retraction,
   const PlannedGesture& g = plan.gestures[i];
   const KeyPose via =
       towardsRest(g.keys[s].frames[first_retraction - 1], rest_pose, g.retract_fraction[s]);
-  const GestureKeys* next = nullptr;
-  for (int j = i + 1; j < static_cast<int>(plan.gestures.size()) && next == nullptr; ++j)
-    if (plan.gestures[j].uses[s]) next = &plan.gestures[j].keys[s];
+  const int next = nextOnHand(plan.gestures, i, s);
   const double t0 = track.back().t;
-  const glm::dvec3 to = next != nullptr ? next->frames.front().target : rest_pose.target;
+  const glm::dvec3 to =
+      next >= 0 ? plan.gestures[next].keys[s].frames.front().target : rest_pose.target;
   const double t = pushKey(
       track, t0 + viaTiming(mt.agent, mt.b, track.back().pose.target, via.target, to).first, via);
   phases.push_back({FrameType::Retraction, t0, t});
@@ -256,16 +253,15 @@ MotorPlan buildMotorPlan(const GesturePlan& plan, const GesturePrototype& rest,
       const int first_retraction = firstRetraction(k);
       const double hold_end = holdEnd(plan, i, s, last_se, first_retraction, mt);
       holdAfterStroke(track, k, last_se, hold_end, g.retract[s], first_retraction, mt, phases);
-      if (g.retract[s] && g.retract_fraction[s] < 1.0) {
-        retractPartly(plan, i, s, first_retraction, rest_pose[s], mt, track, phases);
+      if (g.retract[s]) {
+        if (g.retract_fraction[s] < 1.0) {
+          retractPartly(plan, i, s, first_retraction, rest_pose[s], mt, track, phases);
+        } else {
+          retractToRest(track, k, first_retraction, rest_pose[s], mt, phases);
+        }
         ag.retracts = true;
         ag.retract_hand[s] = true;
         ag.retract_fraction[s] = g.retract_fraction[s];
-      } else if (g.retract[s]) {
-        retractToRest(track, k, first_retraction, rest_pose[s], mt, phases);
-        ag.retracts = true;
-        ag.retract_hand[s] = true;
-        ag.retract_fraction[s] = 1.0;
       }
       if (!phases_done) {
         ag.phases = std::move(phases);

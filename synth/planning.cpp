@@ -89,6 +89,14 @@ double postStrokeHold(const AgentProfile& agent, double flt) {
   return agent.post_stroke_hold * (1.0 + 0.5 * std::min(flt, 0.0));
 }
 
+int nextOnHand(const std::vector<PlannedGesture>& gestures, int i, int s) {
+  for (int j = i + 1; j < static_cast<int>(gestures.size()); ++j)
+    if (gestures[j].uses[s]) return j;
+  return -1;
+}
+
+double weakSlowdown(double pwr) { return 1.0 + kWeakStrokeSlowdown * std::max(0.0, -pwr); }
+
 double transitionStretch(double flt) {
   return 1.0 + (flt > 0.0 ? kFluidTransitionStretch : kAbruptTransitionShrink) * flt;
 }
@@ -137,8 +145,7 @@ double fittsTime(const AgentProfile& agent, double b, double distance_m) {
 }
 
 double strokeFittsB(const AgentProfile& agent, const Expressivity& expr) {
-  return fittsB(agent, expr.tmp) * agent.stroke_speedup *
-         (1.0 + kWeakStrokeSlowdown * std::max(0.0, -expr.pwr));
+  return fittsB(agent, expr.tmp) * agent.stroke_speedup * weakSlowdown(expr.pwr);
 }
 
 double strokeDuration(const GestureKeys& g, const AgentProfile& agent, const Expressivity& expr) {
@@ -158,7 +165,7 @@ double preparationDuration(const GestureKeys& g, const glm::dvec3& from, const A
     t += fittsTime(agent, b, glm::length(g.frames[i].target - p));
     p = g.frames[i].target;
   }
-  return t * transitionStretch(expr.flt) * (1.0 + kWeakStrokeSlowdown * std::max(0.0, -expr.pwr));
+  return t * transitionStretch(expr.flt) * weakSlowdown(expr.pwr);
 }
 
 RepeatTiming repeatTiming(const GestureKeys& g, double amplitude, const AgentProfile& agent,

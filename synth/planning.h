@@ -21,8 +21,10 @@ inline constexpr double kMinPreparation = 0.12;  // s: the shortest preparation 
 
 // docs/design.md "PWR", weak power (pwr < 0), each scaled by -pwr:
 // the Fitts time of strokes and preparations grows by this fraction (a weak movement takes
-// longer, so its peak acceleration is lower; the stroke end stays on the accent);
+// longer, so its peak acceleration is lower; the stroke end stays on the accent): the factor
+// weakSlowdown(pwr) = 1 + kWeakStrokeSlowdown * max(0, -pwr);
 inline constexpr double kWeakStrokeSlowdown = 0.4;
+double weakSlowdown(double pwr);
 // non-fixed hand shapes blend towards this relaxed hand (thumb .. little finger: slightly
 // curled, more towards the little finger);
 inline constexpr std::array<double, 5> kRelaxedCurl = {0.25, 0.35, 0.45, 0.5, 0.55};
@@ -149,6 +151,10 @@ struct PlannedGesture {
   double stroke_duration = 0;          // seconds (Fitts, with this setting's tmp and spc)
   double nominal_stroke_duration = 0;  // seconds, with spc = tmp = 0 (used for selection)
 };
+
+// The index of the next gesture of `gestures` after gesture i that uses hand s ([0] right,
+// [1] left), or -1.
+int nextOnHand(const std::vector<PlannedGesture>& gestures, int i, int s);
 
 // The GesturePlanner's output, the MotorPlanner's input.
 struct GesturePlan {
