@@ -262,6 +262,12 @@ struct VersionRequested {};
 }  // namespace
 
 int main(int argc, char** argv) {
+  // llvmpipe (Mesa's software rasterizer, what OSMesa and EGL run on without a GPU) rasterizes in
+  // worker threads of its own; here every renderer already runs beside the video encoder's
+  // threads (and the stimulus builder runs several renderers), so they would only compete for
+  // the same cores: rasterize on the rendering thread itself (docs/design.md "Threads"). Set
+  // before any thread or GL context exists; a value in the environment is kept.
+  setenv("LP_NUM_THREADS", "0", 0);
   CLI::App app{
       "GestureLab: expressive gesture synthesis (Hartmann, Mancini & Pelachaud) and "
       "perceptual studies"};

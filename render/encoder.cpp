@@ -70,6 +70,7 @@ constexpr const char* kMuxer = "MP4 muxer";         // libavformat
 constexpr const char* kVideoCodec = "libx264";      // libavcodec's H.264 encoder
 constexpr const char* kAudioCodec = "AAC encoder";  // libavcodec's native AAC encoder
 constexpr const char* kResampler = "libswresample";
+constexpr int kResampleBlock = 4096;  // input samples per swr_convert call
 
 // Throws RenderError(component, "<what>: <libav's text>") for a negative libav return code.
 int check(int ret, const std::string& component, const std::string& what) {
@@ -386,7 +387,7 @@ void Mp4Writer::writeAudio(const std::vector<std::int16_t>& mono, int sample_rat
   if (mono.empty()) throw RenderError(m.where() + ": the speech waveform is empty");
   AVCodecContext* c = m.audio.codec.get();
 
-  // Resample the whole waveform at once (10 s of speech is 160 000 samples in, 480 000 out).
+  // Resample the whole waveform (10 s of speech is 160 000 samples in, 480 000 out).
   SwrContext* raw = nullptr;
   AVChannelLayout layout = AV_CHANNEL_LAYOUT_MONO;  // (swr takes non-const pointers)
   check(swr_alloc_set_opts2(&raw, &layout, AV_SAMPLE_FMT_FLTP, c->sample_rate, &layout,
@@ -400,14 +401,21 @@ void Mp4Writer::writeAudio(const std::vector<std::int16_t>& mono, int sample_rat
       av_rescale_rnd(in_count, c->sample_rate, sample_rate, AV_ROUND_NEAR_INF);
   std::vector<float> out(static_cast<std::size_t>(swr_get_out_samples(swr.get(), in_count)) +
                          static_cast<std::size_t>(expected) + 64);
-  std::uint8_t* out_planes[1] = {reinterpret_cast<std::uint8_t*>(out.data())};
-  const std::uint8_t* in_planes[1] = {reinterpret_cast<const std::uint8_t*>(mono.data())};
-  int got =
-      check(swr_convert(swr.get(), out_planes, static_cast<int>(out.size()), in_planes, in_count),
-            kResampler, m.where() + ": resampling");
+  // In blocks of kResampleBlock input samples: swresample sizes its internal buffers by the
+  // input it is given, and the whole waveform at once made it allocate (and fault in) megabytes.
+  int got = 0;
+  for (int offset = 0; offset < in_count; offset += kResampleBlock) {
+    const int n = std::min(kResampleBlock, in_count - offset);
+    std::uint8_t* out_planes[1] = {reinterpret_cast<std::uint8_t*>(out.data() + got)};
+    const std::uint8_t* in_planes[1] = {
+        reinterpret_cast<const std::uint8_t*>(mono.data() + offset)};
+    got +=
+        check(swr_convert(swr.get(), out_planes, static_cast<int>(out.size()) - got, in_planes, n),
+              kResampler, m.where() + ": resampling");
+  }
   // Drain the filter's delay (swresample's output is aligned with its input: sample 0 out is
   // at t = 0).
-  out_planes[0] = reinterpret_cast<std::uint8_t*>(out.data() + got);
+  std::uint8_t* out_planes[1] = {reinterpret_cast<std::uint8_t*>(out.data() + got)};
   got += check(swr_convert(swr.get(), out_planes, static_cast<int>(out.size()) - got, nullptr, 0),
                kResampler, m.where() + ": resampling");
   out.resize(static_cast<std::size_t>(std::min<std::int64_t>(got, expected)));

@@ -345,7 +345,7 @@ void MannequinBuilder::arm(synth::Side side) {
 
   // The shoulder cap is a sphere about the shoulder joint, which the arm's rotation leaves as it
   // is: it rides on the clavicle (which breathing raises; in the renderer's arm layer).
-  part(p + "shoulder", p + "clavicle", Material::Sleeve).sphere(shoulder, 0.058 * s, 20, 14);
+  part(p + "shoulder", p + "clavicle", Material::Sleeve).sphere(shoulder, 0.058 * s, 16, 10);
   part(p + "upper_arm", p + "shoulder", Material::Sleeve)
       .capsule(shoulder, elbow, 0.047 * s, 0.040 * s, 14, 2);
   part(p + "forearm", p + "elbow", Material::Sleeve)

@@ -4,16 +4,18 @@
 // slots' matrices (one uniform array: one per joint plus the mouth and the two eyes) and draws
 // the body, and in the flat test mode the wrist markers without depth test.
 // Rendering goes to a multisample FBO, is blit-resolved into a single-sample FBO and read back
-// with glReadPixels straight into the caller's image. The trunk (pelvis, spine and chest parts)
-// is drawn once into a cached static layer (colour and depth) while it does not move; a frame
-// then copies that layer back under the screen rectangles of the head (neck, face, mouth, eyes)
-// and of each arm (shoulder cap to fingertips), this frame's and the last, draws those parts
-// over it and resolves only those rectangles. Idle motion moves the head and the clavicles every
-// frame but never the trunk (docs/design.md "Idle motion"), so the layer stays valid. Index order
-// is static parts, head and arms, markers, so both ways draw the same triangles in the same
-// order (the same pixels). The
-// projection is mirrored vertically (and the front-face winding with it) so that GL's bottom-up
-// rows come back with row 0 at the image top, with no copy.
+// with glReadPixels straight into the caller's image. Two cached layers (colour and depth) hold
+// what does not move: the trunk (pelvis, spine and chest parts), and the trunk with the head
+// (neck, skull, hair, nose, brows). Each is drawn once and used while its parts keep the pose
+// it was drawn in. A frame copies the best valid layer back under the screen rectangles of what
+// moves — the face's moving parts (mouth, eyes), the head too when it moves (a nod), and each
+// arm (shoulder cap to fingertips) — this frame's and the last, draws those parts over it and
+// resolves only those rectangles. Idle motion nods the head on pitch accents and moves the
+// clavicles, but never the trunk (docs/design.md "Idle motion"), so the head layer serves every
+// frame between nods. Index order is trunk, head, face, arms, markers, so every way draws the
+// same triangles in the same order (the same pixels). The projection is mirrored vertically
+// (and the front-face winding with it) so that GL's bottom-up rows come back with row 0 at the
+// image top, with no copy.
 #include "render/renderer.h"
 
 #include <GL/gl.h>
@@ -221,11 +223,23 @@ Rect unite(const Rect& a, const Rect& b) {
   return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
 }
 
-// Which pass draws a part: the cached static layer (the trunk), or every frame (see
-// RenderOptions::cache_static_layer). The head and each arm are bounded separately so that the
-// rectangles restored and resolved per frame stay small (an arm's hangs beside the trunk).
-enum class Layer : std::uint8_t { Static, Head, RightArm, LeftArm };
-constexpr std::array<Layer, 3> kMovingLayers = {Layer::Head, Layer::RightArm, Layer::LeftArm};
+// Which pass draws a part (see RenderOptions::cache_static_layer): the trunk is in both cached
+// layers, the head in the head layer; the face's moving parts (mouth and eyes, whose slots
+// change with speech and blinks) and the arms are drawn every frame. Moving parts are bounded in
+// groups so that the rectangles restored and resolved per frame stay small (an arm's hangs
+// beside the trunk).
+enum class Layer : std::uint8_t { Static, Head, Face, RightArm, LeftArm };
+using LayerSet = std::uint8_t;  // bit (1 << Layer)
+constexpr LayerSet bit(Layer l) { return static_cast<LayerSet>(1u << static_cast<unsigned>(l)); }
+constexpr LayerSet kAllLayers = bit(Layer::Static) | bit(Layer::Head) | bit(Layer::Face) |
+                                bit(Layer::RightArm) | bit(Layer::LeftArm);
+constexpr std::array<Layer, 4> kMovableLayers = {Layer::Head, Layer::Face, Layer::RightArm,
+                                                 Layer::LeftArm};
+// The cached layers: which parts each holds; the others are drawn over it per frame.
+enum class Cache : std::uint8_t { Trunk, Head };
+constexpr std::size_t kCaches = 2;
+constexpr std::array<LayerSet, kCaches> kCachedLayers = {bit(Layer::Static),
+                                                         bit(Layer::Static) | bit(Layer::Head)};
 
 // Positions are in rest-pose world coordinates; slot k's matrix maps them to posed world
 // coordinates (see skinMatrix).
@@ -293,17 +307,27 @@ struct BodyRenderer::Impl {
   // destroyed in reverse order, and ~Impl makes the context current first).
   std::unique_ptr<GlContext> context;
   GlName program, vao, vbo, ibo;
-  GlName ms_fbo, ms_colour, ms_depth;              // multisample target (when samples > 1)
-  GlName fbo, colour, depth;                       // single-sample target: resolve / readback
-  GlName static_fbo, static_colour, static_depth;  // the cached static layer (work-target format)
+  GlName ms_fbo, ms_colour, ms_depth;  // multisample target (when samples > 1)
+  GlName fbo, colour, depth;           // single-sample target: resolve / readback
+  // A cached layer (work-target format) and what it was drawn in.
+  struct CachedLayer {
+    GlName fbo, colour, depth;
+    std::vector<std::size_t> slots;  // the slots its parts reference
+    GLsizei count = 0;               // its parts: indices [0, count)
+    bool valid = false;              // fbo holds the layer posed by `pose`
+    // Per slot: the layer's pose, the previous frame's, and this frame's (scratch, swapped with
+    // the previous one at the end of a frame so that no frame allocates).
+    std::vector<glm::mat4> pose, previous, current;
+  };
+  std::array<CachedLayer, kCaches> caches;
 
   synth::Skeleton skeleton;
   RenderOptions options;
   Mannequin mannequin;
   int samples = 1;
-  // Indices: the static layer's parts, then the head's and the arms' (together: the body, in
-  // the mannequin's part order), then the wrist markers.
-  GLsizei static_count = 0, dynamic_count = 0, marker_count = 0;
+  // Indices: the trunk's parts, the head's, then the face's and the arms' (together: the body),
+  // then the wrist markers.
+  GLsizei static_count = 0, head_count = 0, moving_count = 0, marker_count = 0;
   GLint u_model = -1;
   int slot_count = 0;  // joints + the mouth + the two eyes (kMouthSlot, kEyeSlot)
   glm::dmat4 view_proj{1.0};
@@ -313,19 +337,15 @@ struct BodyRenderer::Impl {
     Layer layer = Layer::Static;
   };
   std::vector<PartBox> part_boxes;
-  std::vector<std::size_t> static_slots;  // the slots the static layer's parts reference
 
   // What the single-sample target holds outside the rectangles drawn last: the background
-  // (after a direct frame: last_direct) or the resolved static layer (after a layered frame:
-  // last_mouth, last_limbs). Each frame restores and resolves at least the union of what it
-  // draws now and what the previous frame drew.
-  enum class Mode { None, Direct, Layered } last_mode = Mode::None;
+  // (after a direct frame: last_direct) or a resolved cached layer (after a layered frame on
+  // that layer: last_bounds, last_drawn). Each frame restores and resolves at least the union
+  // of what it draws now and what the previous frame drew.
+  enum class Mode { None, Direct, LayeredTrunk, LayeredHead } last_mode = Mode::None;
   Rect last_direct;
-  std::array<Rect, kMovingLayers.size()> last_moving;  // per kMovingLayers entry
-  bool layer_valid = false;  // static_fbo holds the layer posed by layer_pose
-  // Per static slot: the layer's pose, the previous frame's, and this frame's (scratch, swapped
-  // with the previous one at the end of a frame so that no frame allocates).
-  std::vector<glm::mat4> layer_pose, previous_static_pose, static_pose;
+  std::array<Rect, kMovableLayers.size()> last_bounds;  // per kMovableLayers entry
+  LayerSet last_drawn = 0;  // the layers a layered frame drew over its cached layer
   bool have_previous = false;
   std::vector<glm::dvec3> rest;  // rest-pose world position per joint
 
@@ -335,11 +355,11 @@ struct BodyRenderer::Impl {
   // A linear blend of two slots' transforms stays within the convex hull of both transformed
   // boxes, and a projection (in front of the camera) keeps convex hulls.
   // Only parts whose layer is in `layers` count; no part: an empty rectangle.
-  Rect screenBounds(std::initializer_list<Layer> layers) const {
+  Rect screenBounds(LayerSet layers) const {
     const int w = options.width, h = options.height;
     double x0 = w, y0 = h, x1 = 0, y1 = 0;
     for (const PartBox& b : part_boxes) {
-      if (std::find(layers.begin(), layers.end(), b.layer) == layers.end()) continue;
+      if ((layers & bit(b.layer)) == 0) continue;
       for (const std::size_t slot : b.slots) {
         const glm::dmat4 m = view_proj * skin[slot];
         for (int c = 0; c < 8; ++c) {
@@ -385,9 +405,9 @@ struct BodyRenderer::Impl {
   static void poseSlots(Impl& d, const synth::AnimationFrame& frame, double mouth_open);
   // The extra slots after the joints' (slot index = joint count + these).
   static constexpr int kMouthSlot = 0, kEyeSlot[2] = {1, 2}, kExtraSlots = 3;
-  static bool useStaticLayer(Impl& d, bool& rebuilt);
+  static bool refreshCache(Impl& d, CachedLayer& cache);
   static void drawMarkers(const Impl& d);
-  static void drawLayered(Impl& d, GLuint work, bool rebuilt);
+  static void drawLayered(Impl& d, GLuint work, Cache which);
   static void drawDirect(Impl& d, GLuint work);
 
   ~Impl() {
@@ -474,14 +494,15 @@ void BodyRenderer::Impl::setCameraAndPalette(Impl& d) {
 }
 
 // Mesh upload: builds the vertices of every mannequin part in rest-pose world coordinates with
-// their slots and materials, the parts' bounding boxes and layers, and the index order (static
-// parts, mouth and arms, markers); checks the skinning's joint indices; uploads them.
+// their slots and materials, the parts' bounding boxes and layers, the cached layers' slots and
+// index counts, and the index order (trunk, head, face and arms, markers); checks the skinning's
+// joint indices; uploads them.
 void BodyRenderer::Impl::buildGeometry(Impl& d) {
   const synth::Skeleton& skeleton = d.skeleton;
   const int joints = static_cast<int>(skeleton.joints.size());
   d.rest = synth::forwardKinematics(skeleton, synth::restPose(skeleton));
   std::vector<GpuVertex> vertices;
-  std::vector<std::uint32_t> static_idx, dynamic_idx, marker_idx;
+  std::vector<std::uint32_t> static_idx, head_idx, moving_idx, marker_idx;
   const auto toSlot = [&](int joint) { return static_cast<std::uint8_t>(joint); };
   const std::vector<Layer> layer_of = jointLayers(skeleton);
   for (const PartMesh& part : d.mannequin.parts) {
@@ -525,22 +546,24 @@ void BodyRenderer::Impl::buildGeometry(Impl& d) {
     }
     if (part.attachment == Attachment::Mouth || part.attachment == Attachment::RightEye ||
         part.attachment == Attachment::LeftEye) {
-      box.layer = Layer::Head;
+      box.layer = Layer::Face;
     } else {
       box.layer = Layer::Static;
       for (const std::size_t slot : box.slots) {
         if (layer_of[slot] != Layer::Static) box.layer = layer_of[slot];
       }
     }
-    if (box.layer == Layer::Static) {
+    for (std::size_t c = 0; c < kCaches; ++c) {
+      if ((kCachedLayers[c] & bit(box.layer)) == 0) continue;
+      std::vector<std::size_t>& slots = d.caches[c].slots;
       for (const std::size_t slot : box.slots) {
-        if (std::find(d.static_slots.begin(), d.static_slots.end(), slot) == d.static_slots.end())
-          d.static_slots.push_back(slot);
+        if (std::find(slots.begin(), slots.end(), slot) == slots.end()) slots.push_back(slot);
       }
     }
     auto& idx = part.attachment == Attachment::WristMarker ? marker_idx
                 : box.layer == Layer::Static               ? static_idx
-                                                           : dynamic_idx;
+                : box.layer == Layer::Head                 ? head_idx
+                                                           : moving_idx;
     for (std::uint32_t i : part.indices) idx.push_back(base + i);
     d.part_boxes.push_back(std::move(box));
   }
@@ -553,10 +576,14 @@ void BodyRenderer::Impl::buildGeometry(Impl& d) {
     }
   }
   d.static_count = static_cast<GLsizei>(static_idx.size());
-  d.dynamic_count = static_cast<GLsizei>(dynamic_idx.size());
+  d.head_count = static_cast<GLsizei>(head_idx.size());
+  d.moving_count = static_cast<GLsizei>(moving_idx.size());
   d.marker_count = static_cast<GLsizei>(marker_idx.size());
+  d.caches[static_cast<std::size_t>(Cache::Trunk)].count = d.static_count;
+  d.caches[static_cast<std::size_t>(Cache::Head)].count = d.static_count + d.head_count;
   std::vector<std::uint32_t> body_idx = std::move(static_idx);
-  body_idx.insert(body_idx.end(), dynamic_idx.begin(), dynamic_idx.end());
+  body_idx.insert(body_idx.end(), head_idx.begin(), head_idx.end());
+  body_idx.insert(body_idx.end(), moving_idx.begin(), moving_idx.end());
   body_idx.insert(body_idx.end(), marker_idx.begin(), marker_idx.end());
   uploadGeometry(d, vertices, body_idx);
 }
@@ -595,7 +622,7 @@ void BodyRenderer::Impl::uploadGeometry(Impl& d, const std::vector<GpuVertex>& v
 }
 
 // Framebuffers, all width x height: the single-sample resolve/readback target, the multisample
-// work target when samples > 1, and the cached static layer's when the options ask for it.
+// work target when samples > 1, and the cached layers' when the options ask for them.
 void BodyRenderer::Impl::createTargets(Impl& d) {
   const RenderOptions& options = d.options;
   const int w = options.width, h = options.height;
@@ -623,10 +650,12 @@ void BodyRenderer::Impl::createTargets(Impl& d) {
     attach(d.fbo.get(), d.colour, d.depth);
   }
   if (options.cache_static_layer) {
-    d.static_fbo = makeFramebuffer();
-    d.static_colour = makeStorage(GL_RGBA8, d.samples, w, h);
-    d.static_depth = makeStorage(GL_DEPTH_COMPONENT24, d.samples, w, h);
-    attach(d.static_fbo.get(), d.static_colour, d.static_depth);
+    for (CachedLayer& cache : d.caches) {
+      cache.fbo = makeFramebuffer();
+      cache.colour = makeStorage(GL_RGBA8, d.samples, w, h);
+      cache.depth = makeStorage(GL_DEPTH_COMPONENT24, d.samples, w, h);
+      attach(cache.fbo.get(), cache.colour, cache.depth);
+    }
   }
 }
 
@@ -767,85 +796,94 @@ void BodyRenderer::Impl::poseSlots(Impl& d, const synth::AnimationFrame& frame, 
   for (std::size_t k = 0; k < d.skin.size(); ++k) d.models[k] = glm::mat4(d.skin[k]);
 }
 
-// Whether this frame uses the cached static layer, which it first redraws when needed. The
-// static layer is used while its pose equals the one it was drawn in; it is redrawn when the
-// pose has changed and then stayed for a frame (the first frame counts as staying), and every
-// part is drawn directly while it keeps changing. Sets `rebuilt` when it was redrawn.
-bool BodyRenderer::Impl::useStaticLayer(Impl& d, bool& rebuilt) {
-  std::vector<glm::mat4>& static_pose = d.static_pose;
-  static_pose.clear();
-  for (const std::size_t slot : d.static_slots) static_pose.push_back(d.models[slot]);
-  bool layered = false;
-  rebuilt = false;
+// Tracks one cached layer's pose and says whether this frame can use it, redrawing it first
+// when needed. A layer is used while the pose of its slots equals the one it was drawn in; it is
+// redrawn when that pose has changed and then stayed for a frame (the first frame counts as
+// staying); while it keeps changing the layer is not used.
+bool BodyRenderer::Impl::refreshCache(Impl& d, CachedLayer& cache) {
+  cache.current.clear();
+  for (const std::size_t slot : cache.slots) cache.current.push_back(d.models[slot]);
+  bool usable = false;
   if (d.options.cache_static_layer) {
-    if (d.layer_valid && static_pose == d.layer_pose) {
-      layered = true;
-    } else if (!d.have_previous || static_pose == d.previous_static_pose) {
+    if (cache.valid && cache.current == cache.pose) {
+      usable = true;
+    } else if (!d.have_previous || cache.current == cache.previous) {
       glDisable(GL_SCISSOR_TEST);
-      glBindFramebuffer(GL_FRAMEBUFFER, d.static_fbo.get());
+      glBindFramebuffer(GL_FRAMEBUFFER, cache.fbo.get());
       glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-      drawRange(0, d.static_count);
-      d.layer_pose = static_pose;
-      d.layer_valid = layered = rebuilt = true;
+      drawRange(0, cache.count);
+      cache.pose = cache.current;
+      cache.valid = usable = true;
     }
   }
-  std::swap(d.previous_static_pose, d.static_pose);
-  d.have_previous = true;
-  return layered;
+  std::swap(cache.previous, cache.current);
+  return usable;
 }
 
 // The wrist markers, over everything (flat test mode only).
 void BodyRenderer::Impl::drawMarkers(const Impl& d) {
   if (!d.options.flat_colour || d.marker_count == 0) return;
   glDisable(GL_DEPTH_TEST);
-  drawRange(d.static_count + d.dynamic_count, d.marker_count);
+  drawRange(d.static_count + d.head_count + d.moving_count, d.marker_count);
   glEnable(GL_DEPTH_TEST);
 }
 
-// A layered frame into `work`, resolved into d.fbo: restores the layer (colour and depth) under
-// the head's and each arm's rectangle, now and last frame's, overlapping ones merged (after a
-// rebuilt layer or any other kind of frame: everywhere), and draws the moving parts over it.
-void BodyRenderer::Impl::drawLayered(Impl& d, GLuint work, bool rebuilt) {
+// A layered frame on cached layer `which` into `work`, resolved into d.fbo: draws the parts not
+// in the layer over it, after restoring the layer (colour and depth) under the rectangles of
+// every movable part drawn now or last frame, each the union of where it is now and where it
+// was, overlapping ones merged (after any other kind of frame: everywhere). A part in the layer
+// now but drawn last frame needs its rectangles restored too: where it was then is in the
+// target, where it is now in the layer.
+void BodyRenderer::Impl::drawLayered(Impl& d, GLuint work, Cache which) {
   const Rect full{0, 0, d.options.width, d.options.height};
-  std::array<Rect, kMovingLayers.size()> moving{}, regions{};
+  const auto c = static_cast<std::size_t>(which);
+  const CachedLayer& cache = d.caches[c];
+  const Mode mode = which == Cache::Trunk ? Mode::LayeredTrunk : Mode::LayeredHead;
+  const LayerSet drawn = static_cast<LayerSet>(kAllLayers & ~kCachedLayers[c]);
+  std::array<Rect, kMovableLayers.size()> bounds{}, regions{};
   std::size_t n = 0;
-  for (std::size_t g = 0; g < kMovingLayers.size(); ++g) {
-    moving[g] = d.screenBounds({kMovingLayers[g]});
-    regions[n] = unite(moving[g], d.last_moving[g]);
+  for (std::size_t l = 0; l < kMovableLayers.size(); ++l) {
+    const LayerSet b = bit(kMovableLayers[l]);
+    bounds[l] = d.screenBounds(b);
+    if (((drawn | d.last_drawn) & b) == 0) continue;
+    regions[n] = unite(bounds[l], d.last_bounds[l]);
     if (!regions[n].empty()) ++n;
   }
-  if (rebuilt || d.last_mode != Mode::Layered) {
+  if (d.last_mode != Mode::LayeredTrunk && d.last_mode != Mode::LayeredHead) {
     regions[0] = full;
     n = 1;
   }
   n = mergeOverlapping(regions, n);
   glDisable(GL_SCISSOR_TEST);
   for (std::size_t i = 0; i < n; ++i) {
-    blitRect(d.static_fbo.get(), work, regions[i], GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    blitRect(cache.fbo.get(), work, regions[i], GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   }
   glBindFramebuffer(GL_FRAMEBUFFER, work);
-  drawRange(d.static_count, d.dynamic_count);
+  const GLsizei body_count = d.static_count + d.head_count + d.moving_count;
+  drawRange(cache.count, body_count - cache.count);
   drawMarkers(d);
   if (work != d.fbo.get()) {
     for (std::size_t i = 0; i < n; ++i)
       blitRect(work, d.fbo.get(), regions[i], GL_COLOR_BUFFER_BIT);
   }
-  d.last_moving = moving;
-  d.last_mode = Mode::Layered;
+  d.last_bounds = bounds;
+  d.last_drawn = drawn;
+  d.last_mode = mode;
 }
 
 // A direct frame into `work`, resolved into d.fbo: clears and draws everything inside the body's
-// rectangle, now and last frame's; after a layered frame, everywhere (the target holds the
+// rectangle, now and last frame's; after a layered frame, everywhere (the target holds a
 // layer, not the background).
 void BodyRenderer::Impl::drawDirect(Impl& d, GLuint work) {
   const Rect full{0, 0, d.options.width, d.options.height};
-  const Rect body = d.screenBounds({Layer::Static, Layer::Head, Layer::RightArm, Layer::LeftArm});
-  const Rect r = d.last_mode == Mode::Layered ? full : unite(body, d.last_direct);
+  const Rect body = d.screenBounds(kAllLayers);
+  const bool layered = d.last_mode == Mode::LayeredTrunk || d.last_mode == Mode::LayeredHead;
+  const Rect r = layered ? full : unite(body, d.last_direct);
   glBindFramebuffer(GL_FRAMEBUFFER, work);
   glEnable(GL_SCISSOR_TEST);
   glScissor(r.x0, r.y0, r.x1 - r.x0, r.y1 - r.y0);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  drawRange(0, d.static_count + d.dynamic_count);
+  drawRange(0, d.static_count + d.head_count + d.moving_count);
   drawMarkers(d);
   glDisable(GL_SCISSOR_TEST);
   if (work != d.fbo.get()) blitRect(work, d.fbo.get(), r, GL_COLOR_BUFFER_BIT);
@@ -867,9 +905,16 @@ void BodyRenderer::render(const synth::AnimationFrame& frame, double mouth_open,
   glBindVertexArray(d.vao.get());
   glUniformMatrix4fv(d.u_model, d.slot_count, GL_FALSE, glm::value_ptr(d.models[0]));
   glEnable(GL_DEPTH_TEST);
-  bool rebuilt = false;
-  if (Impl::useStaticLayer(d, rebuilt)) {
-    Impl::drawLayered(d, work, rebuilt);
+  // The head layer while the head is still, else the trunk layer, else everything directly.
+  std::array<bool, kCaches> usable{};
+  for (std::size_t c = 0; c < kCaches; ++c) usable[c] = Impl::refreshCache(d, d.caches[c]);
+  d.have_previous = true;
+  const auto head = static_cast<std::size_t>(Cache::Head);
+  const auto trunk = static_cast<std::size_t>(Cache::Trunk);
+  if (usable[head]) {
+    Impl::drawLayered(d, work, Cache::Head);
+  } else if (usable[trunk]) {
+    Impl::drawLayered(d, work, Cache::Trunk);
   } else {
     Impl::drawDirect(d, work);
   }

@@ -42,11 +42,12 @@ struct RenderOptions {
   // everything, so tests can find the hands and wrists by colour. Interior pixels have exactly
   // these colours; with samples > 1 silhouette edges are blends.
   bool flat_colour = false;
-  // The trunk (the parts on the pelvis, spine and chest) is drawn once into a cached layer
-  // while its joints do not move, and each frame restores that layer under the moving parts'
-  // screen rectangles and draws only the head (neck, face, eyes, mouth) and the arms (shoulder
-  // caps to fingertips) over it. The pixels are the same as drawing every part every frame
-  // (false: what the tests compare against).
+  // Two cached layers: the trunk (the parts on the pelvis, spine and chest), and the trunk with
+  // the head (neck, skull, hair, nose, brows), each drawn once and used while its joints do not
+  // move. Each frame restores the best valid layer under the moving parts' screen rectangles
+  // and draws only those over it: the mouth and eyes and the arms (shoulder caps to
+  // fingertips), and the head too while it moves. The pixels are the same as drawing every part
+  // every frame (false: what the tests compare against).
   bool cache_static_layer = true;
   // The GL context's backend. On llvmpipe (no GPU) OSMesa and EGL give the same pixels.
   GlBackend gl_backend = GlBackend::Auto;

@@ -63,7 +63,7 @@ IdlePlan planIdle(const SpeechTiming& speech, const std::vector<std::string>& wo
                      " s is not a finite length of time");
   // One stream per component, so that e.g. the number of blinks does not shift the nods.
   const std::uint64_t base = idleSeed(speech, seed);
-  Random breath(base ^ 0x1ull), blinks(base ^ 0x2ull), nods(base ^ 0x3ull), drift(base ^ 0x4ull);
+  Random breath(base ^ 0x1ull), blinks(base ^ 0x2ull), nods(base ^ 0x3ull);
   IdlePlan plan;
   plan.breath_period =
       breath.uniform(kBreathPeriod - kBreathPeriodJitter, kBreathPeriod + kBreathPeriodJitter);
@@ -79,13 +79,6 @@ IdlePlan planIdle(const SpeechTiming& speech, const std::vector<std::string>& wo
     const SpokenWord& word = speech.words[w];
     if (word_accents[w].empty() || !(word.end > word.start)) continue;
     plan.nods.push_back({static_cast<int>(w), word.stress_time - kNodLead, kNodAmplitude * jitter});
-  }
-
-  for (int h = 0; h < 2; ++h) {
-    for (int axis = 0; axis < 3; ++axis) {
-      plan.drift_phase[h][axis] = drift.uniform(0, kTwoPi);
-      plan.drift_frequency[h][axis] = drift.uniform(kDriftMinFrequency, kDriftMaxFrequency);
-    }
   }
   return plan;
 }
@@ -113,14 +106,6 @@ IdlePose idleAt(const IdlePlan& plan, double t) {
   for (const Blink& b : plan.blinks)
     p.blink = std::max(p.blink, blinkClosure(t - b.start, b.duration));
   for (const Nod& n : plan.nods) p.nod = std::max(p.nod, n.amplitude * nodShape(t - n.start));
-  for (int axis = 0; axis < 3; ++axis) {
-    double v = 0;
-    for (int h = 0; h < 2; ++h) {
-      v += (h == 0 ? 2.0 / 3.0 : 1.0 / 3.0) *
-           std::sin(kTwoPi * plan.drift_frequency[h][axis] * t + plan.drift_phase[h][axis]);
-    }
-    p.drift[axis] = kDriftAmplitude[axis] * v;
-  }
   return p;
 }
 
@@ -130,10 +115,9 @@ void applyIdle(const Skeleton& skeleton, const IdlePose& idle, Pose& pose) {
   const auto at = [&](const char* name) {
     return static_cast<std::size_t>(requireJoint(skeleton, name));
   };
-  // Nod: flexion about +x (chin down), shared by the neck and the head; drift on the head.
+  // Nod: flexion about +x (chin down), shared by the neck and the head.
   pose.local[at("neck")] = eulerZXYToMatrix({kNodNeckShare * idle.nod, 0.0, 0.0});
-  pose.local[at("head")] = eulerZXYToMatrix(
-      {(1.0 - kNodNeckShare) * idle.nod + idle.drift.x, idle.drift.y, idle.drift.z});
+  pose.local[at("head")] = eulerZXYToMatrix({(1.0 - kNodNeckShare) * idle.nod, 0.0, 0.0});
   // Shoulder rise: each clavicle turns about +z so that its lateral end (the shoulder joint,
   // |offset.x| metres out) rises by shoulder_rise; the right clavicle points to -x, so it turns
   // the other way.

@@ -1,8 +1,9 @@
 // Idle motion (docs/design.md "Idle motion"): what keeps the body alive between and under the
-// gestures — breathing, eye blinks, a short head nod on every pitch accent and a very slow head
-// drift. It is seeded from the utterance (its words) and the synthesis seed only, never from the
-// expressivity, so that every expressivity condition of one utterance shows the same idle motion
-// (it is not what a study manipulates). Pure: from values to values.
+// gestures — breathing, eye blinks and a short head nod on every pitch accent; between nods the
+// head is still (the renderer keeps it in a cached layer then). It is seeded from the utterance
+// (its words) and the synthesis seed only, never from the expressivity, so that every expressivity
+// condition of one utterance shows the same idle motion (it is not what a study manipulates). Pure:
+// from values to values.
 //
 // Frames (docs/design.md): joint local rotations in the rest axes (+x the agent's left, +y up, +z
 // towards the viewer), radians. A positive rotation about +x tips the head forward (chin down: a
@@ -11,7 +12,6 @@
 #pragma once
 
 #include <cstdint>
-#include <glm/vec3.hpp>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -53,14 +53,6 @@ inline constexpr double kNodAmplitude = 4.0 * std::numbers::pi / 180;  // rad (4
 inline constexpr double kNodAmplitudeMax = 1.2 * kNodAmplitude;        // rad
 inline constexpr double kNodNeckShare = 0.4;
 
-// Drift: per head axis (pitch x, yaw y, roll z) a sum of two sinusoids of seeded phases and
-// frequencies kDriftMinFrequency .. kDriftMaxFrequency, weighted 2/3 and 1/3 so that |drift| on
-// an axis never exceeds its amplitude (kDriftAmplitude, radians: 1, 1.5, 0.8 degrees).
-inline constexpr double kDriftMinFrequency = 0.04;  // Hz
-inline constexpr double kDriftMaxFrequency = 0.12;  // Hz
-inline constexpr glm::dvec3 kDriftAmplitude = {
-    1.0 * std::numbers::pi / 180, 1.5 * std::numbers::pi / 180, 0.8 * std::numbers::pi / 180};
-
 struct Blink {
   double start = 0;  // s
   double duration = kBlinkDuration;
@@ -78,8 +70,6 @@ struct IdlePlan {
   double breath_phase = 0;               // rad, of the cycle at t = 0
   std::vector<Blink> blinks;             // in time order, onsets within [0, duration)
   std::vector<Nod> nods;                 // one per accented word that was spoken, in word order
-  glm::dvec3 drift_phase[2]{};           // rad, per sinusoid and axis
-  glm::dvec3 drift_frequency[2]{};       // Hz, per sinusoid and axis
 };
 
 // The idle motion at one instant.
@@ -88,7 +78,6 @@ struct IdlePose {
   double shoulder_rise = 0;  // m, breath × kBreathShoulderRise
   double blink = 0;          // eyelid closure, 0 open .. 1 closed
   double nod = 0;            // rad, total head + neck flexion (>= 0)
-  glm::dvec3 drift{0.0};     // rad, head rotation (x pitch, y yaw, z roll)
 };
 
 // The seed the idle motion uses: `seed` mixed with the words' text, so that two utterances with
@@ -113,7 +102,7 @@ double blinkClosure(double since, double duration);
 // [0, kNodDuration], peak 1 at kNodRise, C1-smooth (sin² up, cos² down).
 double nodShape(double since);
 
-// Sets the local rotations the idle motion drives — neck and head (nod and drift) and both
+// Sets the local rotations the idle motion drives — neck and head (the nod) and both
 // clavicles (the breathing's shoulder rise) — in `pose`; every other joint is left as it is.
 // Throws SynthError when the skeleton lacks one of those joints.
 void applyIdle(const Skeleton& skeleton, const IdlePose& idle, Pose& pose);

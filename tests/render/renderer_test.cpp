@@ -531,11 +531,12 @@ TEST_F(RendererTest, SameFrameGivesIdenticalPixels) {
   }
 }
 
-// Drawing every part every frame and the cached static layer give the same pixels, over a
-// whole animation whose trunk keeps still, then turns for some frames (every part drawn), stops
-// in a new pose (the layer redrawn) and turns back, then keeps still while the head moves, a
-// shoulder rises and the eyes blink; a single-sampled target too (no resolve), and after frames
-// that reached further out (nothing of them may remain).
+// Drawing every part every frame and the cached layers give the same pixels, over a whole
+// animation whose trunk keeps still, then turns for some frames (every part drawn), stops in a
+// new pose (the layers redrawn) and turns back, then keeps still while a shoulder rises, the
+// eyes blink and the head moves in bursts (the trunk layer) and rests between them (the head
+// layer); a single-sampled target too (no resolve), and after frames that reached further out
+// (nothing of them may remain).
 TEST(RendererLayerTest, CachedStaticLayerGivesTheSamePixelsAsDrawingEveryPart) {
   const Animation& a = animation("neutral");
   std::vector<AnimationFrame> frames = a.frames;
@@ -550,14 +551,18 @@ TEST(RendererLayerTest, CachedStaticLayerGivesTheSamePixelsAsDrawingEveryPart) {
     frames[k].euler[head].x -= 0.5 * turn;
   }
   frames.insert(frames.begin() + 45, armsSpreadFrame(a.skeleton));
-  // The head nods and turns and the eyes blink on their own throughout (idle motion), with the
-  // trunk still: only the head's and the arms' rectangles are redrawn.
+  // Idle motion with the trunk still: the clavicles move and the eyes blink throughout, and the
+  // head nods and turns in bursts (frames 40-46, 51, 55-57: the head layer is dropped, rebuilt
+  // after a frame of rest, and used between them), so every switch between the head layer, the
+  // trunk layer and direct drawing happens.
   const auto neck = static_cast<std::size_t>(a.skeleton.find("neck"));
   const auto r_clavicle = static_cast<std::size_t>(a.skeleton.find("r_clavicle"));
   for (std::size_t k = 40; k < frames.size(); ++k) {
     const double u = static_cast<double>(k);
-    frames[k].euler[head] += glm::dvec3(0.08 * std::sin(0.5 * u), 0.1 * std::sin(0.3 * u), 0.0);
-    frames[k].euler[neck].x += 0.04 * std::sin(0.5 * u);
+    if (k < 47 || k == 51 || (k >= 55 && k < 58)) {
+      frames[k].euler[head] += glm::dvec3(0.08 * std::sin(0.5 * u), 0.1 * std::sin(0.3 * u), 0.0);
+      frames[k].euler[neck].x += 0.04 * std::sin(0.5 * u);
+    }
     frames[k].euler[r_clavicle].z -= 0.03 * (1.0 + std::sin(0.2 * u));
     frames[k].blink = k % 7 < 3 ? 0.5 * static_cast<double>(k % 7) : 0.0;
   }

@@ -254,10 +254,12 @@ TEST(IdleMotion, AmplitudesStayWithinTheirBounds) {
         const double nod_neck = f.euler[neck].x;
         EXPECT_GE(nod_neck, 0.0);
         EXPECT_LE(nod_neck, kNodNeckShare * kNodAmplitudeMax + 1e-12);
+        // The head only nods, with the neck (between nods it is still: the renderer's head
+        // layer).
         const double head_nod = (1.0 - kNodNeckShare) / kNodNeckShare * nod_neck;
-        EXPECT_LE(std::abs(f.euler[head].x - head_nod), kDriftAmplitude.x + 1e-9);
-        EXPECT_LE(std::abs(f.euler[head].y), kDriftAmplitude.y + 1e-9);
-        EXPECT_LE(std::abs(f.euler[head].z), kDriftAmplitude.z + 1e-9);
+        EXPECT_NEAR(f.euler[head].x, head_nod, 1e-9);
+        EXPECT_EQ(f.euler[head].y, 0.0);
+        EXPECT_EQ(f.euler[head].z, 0.0);
         EXPECT_GE(f.blink, 0.0);
         EXPECT_LE(f.blink, 1.0);
         for (int s = 0; s < 2; ++s) {
@@ -291,7 +293,7 @@ TEST(IdleMotion, BreathingRaisesTheShouldersAFewMillimetres) {
 // Idle motion leaves the hands where the gestures put them: the arm IK reaches the same wrist
 // targets from the raised shoulders (within ~1 cm where a straight arm cannot quite reach).
 TEST(IdleMotion, DoesNotMoveTheHands) {
-  IdlePlan still;              // no blinks, no nods, zero drift (frequency 0, phase 0) ...
+  IdlePlan still;              // no blinks, no nods ...
   still.breath_period = 1e12;  // ... and no breath within the utterance (phase 0: exhaled)
   for (const std::string& name : builtinUtteranceNames()) {
     for (const Expressivity& e : settings()) {
