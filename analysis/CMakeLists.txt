@@ -1,0 +1,12 @@
+# gesturelab::analysis_stats — the pure statistics of the analysis module (analysis/stats.h):
+# no files, no database; the distributions are Boost.Math's (header-only, libboost-math-dev).
+find_package(Boost 1.74 REQUIRED)
+
+add_library(gesturelab_analysis_stats
+  error.cpp
+  proportions.cpp
+  bootstrap.cpp
+)
+add_library(gesturelab::analysis_stats ALIAS gesturelab_analysis_stats)
+target_include_directories(gesturelab_analysis_stats PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gesturelab_analysis_stats PRIVATE Boost::headers gesturelab::options)

@@ -1,0 +1,12 @@
+// The statistics core of the analysis module, pure functions on values (docs/design.md,
+// "Analysis statistics"): proportions, agreement on a confusion matrix, rank tests,
+// Plackett–Luce worths and the participant bootstrap.
+#pragma once
+
+#include "analysis/agreement.h"
+#include "analysis/bootstrap.h"
+#include "analysis/error.h"
+#include "analysis/plackett_luce.h"
+#include "analysis/proportions.h"
+#include "analysis/rank_tests.h"
+#include "analysis/stats_common.h"
