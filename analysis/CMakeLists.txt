@@ -5,6 +5,9 @@ find_package(Boost 1.74 REQUIRED)
 add_library(gesturelab_analysis_stats
   error.cpp
   proportions.cpp
+  agreement.cpp
+  rank_tests.cpp
+  plackett_luce.cpp
   bootstrap.cpp
 )
 add_library(gesturelab::analysis_stats ALIAS gesturelab_analysis_stats)

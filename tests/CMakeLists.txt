@@ -58,6 +58,13 @@ target_link_libraries(cli_tests PRIVATE gesturelab::cli GTest::gtest_main gestur
 gesturelab_test_data(cli_tests)
 gtest_discover_tests(cli_tests PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
 
+# The analysis statistics against scipy's values (tests/analysis/fixtures/) and their invariants.
+add_executable(analysis_tests analysis/stats_test.cpp)
+target_link_libraries(analysis_tests PRIVATE gesturelab::analysis_stats GTest::gtest_main
+                      gesturelab::options)
+gesturelab_test_data(analysis_tests)
+gtest_discover_tests(analysis_tests PROPERTIES LABELS analysis DISCOVERY_TIMEOUT 60)
+
 # Command-line behaviour, exercised through the real executable.
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:gesturelab>
          ${PROJECT_SOURCE_DIR})
