@@ -11,6 +11,14 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+void checkCell(std::size_t true_category, std::size_t answered, std::size_t k) {
+  if (true_category >= k || answered >= k)
+    throw AnalysisError("ConfusionMatrix", "cell (" + std::to_string(true_category) + ", " +
+                                               std::to_string(answered) + ") outside a " +
+                                               std::to_string(k) + " x " + std::to_string(k) +
+                                               " matrix");
+}
+
 }  // namespace
 
 ConfusionMatrix::ConfusionMatrix(std::size_t categories)
@@ -19,20 +27,12 @@ ConfusionMatrix::ConfusionMatrix(std::size_t categories)
 }
 
 std::int64_t ConfusionMatrix::count(std::size_t true_category, std::size_t answered) const {
-  if (true_category >= k_ || answered >= k_)
-    throw AnalysisError("ConfusionMatrix", "cell (" + std::to_string(true_category) + ", " +
-                                               std::to_string(answered) + ") outside a " +
-                                               std::to_string(k_) + " x " +
-                                               std::to_string(k_) + " matrix");
+  checkCell(true_category, answered, k_);
   return counts_[true_category * k_ + answered];
 }
 
 void ConfusionMatrix::add(std::size_t true_category, std::size_t answered, std::int64_t n) {
-  if (true_category >= k_ || answered >= k_)
-    throw AnalysisError("ConfusionMatrix", "cell (" + std::to_string(true_category) + ", " +
-                                               std::to_string(answered) + ") outside a " +
-                                               std::to_string(k_) + " x " +
-                                               std::to_string(k_) + " matrix");
+  checkCell(true_category, answered, k_);
   if (n < 0) throw AnalysisError("ConfusionMatrix", "a count to add must not be negative");
   counts_[true_category * k_ + answered] += n;
 }

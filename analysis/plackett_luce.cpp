@@ -35,16 +35,15 @@ bool stronglyConnected(const Orderings& orderings, std::span<const double> count
   return std::all_of(reach.begin(), reach.end(), [](char c) { return c != 0; });
 }
 
-void checkCounts(const char* function, const Orderings& orderings,
-                 std::span<const double> counts) {
+void checkCounts(const char* function, const Orderings& orderings, std::span<const double> counts) {
   if (counts.size() != orderings.size())
     throw AnalysisError(function, "needs one count per ordering (" +
                                       std::to_string(orderings.size()) + "), got " +
                                       std::to_string(counts.size()));
   for (std::size_t o = 0; o < counts.size(); ++o)
     if (!(counts[o] >= 0.0) || std::isinf(counts[o]))
-      throw AnalysisError(function, "the count of ordering " + std::to_string(o) +
-                                        " must be finite and >= 0");
+      throw AnalysisError(
+          function, "the count of ordering " + std::to_string(o) + " must be finite and >= 0");
 }
 
 }  // namespace
@@ -62,8 +61,8 @@ Orderings::Orderings(std::size_t items) : k_(items) {
 
 std::span<const int> Orderings::order(std::size_t index) const {
   if (index >= size())
-    throw AnalysisError("Orderings", "ordering " + std::to_string(index) + " of " +
-                                         std::to_string(size()));
+    throw AnalysisError("Orderings",
+                        "ordering " + std::to_string(index) + " of " + std::to_string(size()));
   return std::span<const int>(orders_).subspan(index * k_, k_);
 }
 
@@ -119,8 +118,8 @@ PlackettLuceResult plackettLuce(const Orderings& orderings, std::span<const doub
   std::vector<double> gamma(k, 1.0 / static_cast<double>(k));
   if (!options.start.empty()) {
     if (options.start.size() != k)
-      throw AnalysisError("plackettLuce", "the starting worths need " + std::to_string(k) +
-                                              " values");
+      throw AnalysisError("plackettLuce",
+                          "the starting worths need " + std::to_string(k) + " values");
     double sum = 0.0;
     for (double g : options.start) {
       if (!(g > 0.0) || std::isinf(g))
@@ -136,7 +135,8 @@ PlackettLuceResult plackettLuce(const Orderings& orderings, std::span<const doub
       const std::span<const int> order = orderings.order(o);
       // suffix[s] = Σ_{t >= s} γ_{ω_t}.
       double sum = 0.0;
-      for (std::size_t s = k; s-- > 0;) suffix[s] = (sum += gamma[static_cast<std::size_t>(order[s])]);
+      for (std::size_t s = k; s-- > 0;)
+        suffix[s] = (sum += gamma[static_cast<std::size_t>(order[s])]);
       // The item at position p is among the candidates of stages 0..min(p, K−2).
       double cumulative = 0.0;
       for (std::size_t p = 0; p < k; ++p) {
@@ -167,9 +167,9 @@ double plackettLuceLogLikelihood(const Orderings& orderings, std::span<const dou
   checkCounts("plackettLuceLogLikelihood", orderings, counts);
   const std::size_t k = orderings.items();
   if (worths.size() != k)
-    throw AnalysisError("plackettLuceLogLikelihood",
-                        "needs " + std::to_string(k) + " worths, got " +
-                            std::to_string(worths.size()));
+    throw AnalysisError(
+        "plackettLuceLogLikelihood",
+        "needs " + std::to_string(k) + " worths, got " + std::to_string(worths.size()));
   double ll = 0.0;
   for (std::size_t o = 0; o < orderings.size(); ++o) {
     if (counts[o] <= 0.0) continue;

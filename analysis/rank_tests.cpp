@@ -41,13 +41,13 @@ void checkBlocks(const char* function, const BlockScores& blocks, std::size_t mi
   if (blocks.empty()) throw AnalysisError(function, "needs at least one block");
   const std::size_t k = blocks.front().size();
   if (k < min_k)
-    throw AnalysisError(function, "needs at least " + std::to_string(min_k) +
-                                      " treatments, got " + std::to_string(k));
+    throw AnalysisError(function, "needs at least " + std::to_string(min_k) + " treatments, got " +
+                                      std::to_string(k));
   for (std::size_t b = 0; b < blocks.size(); ++b) {
     if (blocks[b].size() != k)
       throw AnalysisError(function, "block " + std::to_string(b) + " has " +
-                                        std::to_string(blocks[b].size()) +
-                                        " scores, block 0 has " + std::to_string(k));
+                                        std::to_string(blocks[b].size()) + " scores, block 0 has " +
+                                        std::to_string(k));
     for (double v : blocks[b])
       if (std::isnan(v))
         throw AnalysisError(function, "block " + std::to_string(b) + " holds a NaN score");
@@ -152,9 +152,9 @@ FriedmanResult friedman(const BlockScores& blocks) {
 
 PageResult pageTrend(const BlockScores& blocks, std::span<const int> predicted_ranks) {
   checkBlocks("pageTrend", blocks, 3);
-  return pageTrend(blocks, predicted_ranks,
-                   pageUsesExact(blocks.size(), blocks.front().size()) ? PMethod::kExact
-                                                                       : PMethod::kNormal);
+  return pageTrend(
+      blocks, predicted_ranks,
+      pageUsesExact(blocks.size(), blocks.front().size()) ? PMethod::kExact : PMethod::kNormal);
 }
 
 PageResult pageTrend(const BlockScores& blocks, std::span<const int> predicted_ranks,
@@ -168,14 +168,13 @@ PageResult pageTrend(const BlockScores& blocks, std::span<const int> predicted_r
                                          std::to_string(predicted_ranks.size()));
   for (int c : predicted_ranks) {
     if (c < 1 || c > static_cast<int>(k) || seen[static_cast<std::size_t>(c)])
-      throw AnalysisError("pageTrend", "the predicted ranks must be 1.." + std::to_string(k) +
-                                           ", each once");
+      throw AnalysisError("pageTrend",
+                          "the predicted ranks must be 1.." + std::to_string(k) + ", each once");
     seen[static_cast<std::size_t>(c)] = true;
   }
   if (method == PMethod::kExact && k > kPageExactMaxTreatments)
     throw AnalysisError("pageTrend", "the exact distribution is limited to " +
-                                         std::to_string(kPageExactMaxTreatments) +
-                                         " treatments");
+                                         std::to_string(kPageExactMaxTreatments) + " treatments");
   PageResult r{};
   r.blocks = blocks.size();
   r.treatments = k;
@@ -255,8 +254,8 @@ std::vector<double> holm(std::span<const double> p_values) {
     const double p = p_values[i];
     if (std::isnan(p)) continue;
     if (!(p >= 0.0 && p <= 1.0))
-      throw AnalysisError("holm", "p-value " + std::to_string(i) + " is outside [0, 1]: " +
-                                      std::to_string(p));
+      throw AnalysisError(
+          "holm", "p-value " + std::to_string(i) + " is outside [0, 1]: " + std::to_string(p));
     order.push_back(i);
   }
   std::stable_sort(order.begin(), order.end(),

@@ -5,6 +5,8 @@
 // Tolerance: |actual − expected| <= 1e-9 · max(1, |expected|) — absolute for values up to 1 in
 // magnitude (proportions, p-values, worths), relative beyond (statistics, rank sums); NaN
 // expected means NaN required.
+#include "analysis/stats.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -19,7 +21,6 @@
 #include <string>
 #include <vector>
 
-#include "analysis/stats.h"
 #include "tests/test_data.h"
 
 namespace gesturelab::analysis {
@@ -235,8 +236,8 @@ TEST(StatsReference, PlackettLuce) {
     EXPECT_EQ(pl.converged, pl.mle_exists);
     expectClose(pl.worths, ex.numbers("worths"), "worths");
     if (pl.mle_exists) {
-      EXPECT_TRUE(close(plackettLuceLogLikelihood(orderings, counts, pl.worths),
-                        ex.number("loglik")));
+      EXPECT_TRUE(
+          close(plackettLuceLogLikelihood(orderings, counts, pl.worths), ex.number("loglik")));
     }
   }
 }
@@ -340,8 +341,7 @@ TEST(StatsInvariants, AgreementOnPerfectAndRandomMatrices) {
     for (std::size_t i = 0; i < 6; ++i) {
       const std::vector<double> pct = rowPercentages(m);
       if (m.rowTotal(i) == 0) continue;
-      EXPECT_NEAR(std::accumulate(pct.begin() + 6 * i, pct.begin() + 6 * i + 6, 0.0), 100.0,
-                  1e-9);
+      EXPECT_NEAR(std::accumulate(pct.begin() + 6 * i, pct.begin() + 6 * i + 6, 0.0), 100.0, 1e-9);
     }
   }
 }
@@ -519,10 +519,13 @@ TEST(StatsInvariants, BootstrapIsDeterministicForASeedAndDiffersForAnother) {
   const ConfusionMatrix zero(6);
   BootstrapOptions options;
   options.resamples = 200;
-  const BootstrapSamples a = bootstrapParticipants<ConfusionMatrix>(people, zero, recognitionRates, options);
-  const BootstrapSamples b = bootstrapParticipants<ConfusionMatrix>(people, zero, recognitionRates, options);
+  const BootstrapSamples a =
+      bootstrapParticipants<ConfusionMatrix>(people, zero, recognitionRates, options);
+  const BootstrapSamples b =
+      bootstrapParticipants<ConfusionMatrix>(people, zero, recognitionRates, options);
   options.seed += 1;
-  const BootstrapSamples c = bootstrapParticipants<ConfusionMatrix>(people, zero, recognitionRates, options);
+  const BootstrapSamples c =
+      bootstrapParticipants<ConfusionMatrix>(people, zero, recognitionRates, options);
   ASSERT_EQ(a.values.size(), 7u);
   EXPECT_EQ(a.values, b.values);
   EXPECT_NE(a.values, c.values);
@@ -536,7 +539,8 @@ TEST(StatsInvariants, BootstrapIsDeterministicForASeedAndDiffersForAnother) {
 
 TEST(StatsInvariants, BootstrapOfIdenticalParticipantsHasNoSpread) {
   const std::vector<ConfusionMatrix> same(25, participants(1, 8).front());
-  const BootstrapSamples s = bootstrapParticipants<ConfusionMatrix>(same, ConfusionMatrix(6), recognitionRates);
+  const BootstrapSamples s =
+      bootstrapParticipants<ConfusionMatrix>(same, ConfusionMatrix(6), recognitionRates);
   ASSERT_EQ(s.resamples, kDefaultBootstrapResamples);
   for (const std::vector<double>& values : s.values) {
     const Interval i = percentileInterval(values);
@@ -556,8 +560,8 @@ TEST(StatsInvariants, BootstrapOfOrderingCountsAndEdgeCases) {
   };
   BootstrapOptions options;
   options.resamples = 50;
-  const BootstrapSamples s =
-      bootstrapParticipants<std::vector<double>>(people, std::vector<double>(o.size(), 0.0), worths, options);
+  const BootstrapSamples s = bootstrapParticipants<std::vector<double>>(
+      people, std::vector<double>(o.size(), 0.0), worths, options);
   ASSERT_EQ(s.values.size(), 4u);
   for (std::size_t r = 0; r < 50; ++r) {
     double sum = 0.0;
@@ -575,8 +579,8 @@ TEST(StatsInvariants, BootstrapOfOrderingCountsAndEdgeCases) {
   const auto changing = [&](const std::vector<double>&) {
     return std::vector<double>(static_cast<std::size_t>(1 + calls++ % 2), 0.0);
   };
-  EXPECT_THROW(bootstrapParticipants<std::vector<double>>(people, std::vector<double>(o.size(), 0.0),
-                                                          changing, options),
+  EXPECT_THROW(bootstrapParticipants<std::vector<double>>(
+                   people, std::vector<double>(o.size(), 0.0), changing, options),
                AnalysisError);
   EXPECT_THROW(ParticipantSampler(1, 0), AnalysisError);
   EXPECT_THROW(percentileInterval(none.values[0], 1.0), AnalysisError);
