@@ -89,9 +89,10 @@ set_tests_properties(mp4_chromium PROPERTIES LABELS outside TIMEOUT 120)
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
-  add_executable(gesturelab_bench bench/synth_bench.cpp bench/render_bench.cpp)
+  add_executable(gesturelab_bench bench/synth_bench.cpp bench/render_bench.cpp
+                 bench/analysis_bench.cpp)
   target_link_libraries(gesturelab_bench PRIVATE gesturelab::synth gesturelab::render
-                        benchmark::benchmark gesturelab::options)
+                        gesturelab::analysis_stats benchmark::benchmark gesturelab::options)
   gesturelab_test_data(gesturelab_bench)
   set_target_properties(gesturelab_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 endif()

@@ -35,8 +35,7 @@ const std::vector<ConfusionMatrix>& confusionParticipants() {
 const std::vector<std::vector<double>>& rankingParticipants(const Orderings& orderings) {
   static const std::vector<std::vector<double>> people = [&] {
     std::mt19937_64 engine(2);
-    std::vector<std::vector<double>> out(kParticipants,
-                                         std::vector<double>(orderings.size(), 0.0));
+    std::vector<std::vector<double>> out(kParticipants, std::vector<double>(orderings.size(), 0.0));
     for (std::vector<double>& counts : out)
       for (int r = 0; r < 3; ++r)
         counts[engine() % 3 == 0 ? engine() % orderings.size() : engine() % 6] += 1.0;
@@ -79,8 +78,7 @@ void BM_BootstrapPlackettLuce(benchmark::State& state) {
   warm.start = plackettLuce(orderings, all).worths;
   for (auto _ : state) {
     const BootstrapSamples s = bootstrapParticipants<std::vector<double>>(
-        people, std::vector<double>(orderings.size(), 0.0),
-        [&](const std::vector<double>& counts) {
+        people, std::vector<double>(orderings.size(), 0.0), [&](const std::vector<double>& counts) {
           return plackettLuce(orderings, counts, warm).worths;
         });
     std::vector<Interval> intervals;
