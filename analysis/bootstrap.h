@@ -95,6 +95,14 @@ BootstrapSamples bootstrapParticipants(std::span<const Aggregate> participants,
   return out;
 }
 
+// The same for participants kept in a std::vector (a span does not deduce from one).
+template <typename Aggregate, typename Statistic>
+BootstrapSamples bootstrapParticipants(const std::vector<Aggregate>& participants,
+                                       const Aggregate& zero, Statistic&& statistic,
+                                       const BootstrapOptions& options = {}) {
+  return bootstrapParticipants(std::span<const Aggregate>(participants), zero, statistic, options);
+}
+
 // The percentile interval of values at level conf: the (1 − conf)/2 and (1 + conf)/2
 // quantiles with linear interpolation between order statistics (Hyndman & Fan 1996 type 7,
 // numpy's default: h = (N − 1)·q, x_(⌊h⌋) + (h − ⌊h⌋)(x_(⌊h⌋+1) − x_(⌊h⌋))). NaN values (a

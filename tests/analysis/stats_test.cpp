@@ -519,13 +519,10 @@ TEST(StatsInvariants, BootstrapIsDeterministicForASeedAndDiffersForAnother) {
   const ConfusionMatrix zero(6);
   BootstrapOptions options;
   options.resamples = 200;
-  const BootstrapSamples a =
-      bootstrapParticipants<ConfusionMatrix>(people, zero, recognitionRates, options);
-  const BootstrapSamples b =
-      bootstrapParticipants<ConfusionMatrix>(people, zero, recognitionRates, options);
+  const BootstrapSamples a = bootstrapParticipants(people, zero, recognitionRates, options);
+  const BootstrapSamples b = bootstrapParticipants(people, zero, recognitionRates, options);
   options.seed += 1;
-  const BootstrapSamples c =
-      bootstrapParticipants<ConfusionMatrix>(people, zero, recognitionRates, options);
+  const BootstrapSamples c = bootstrapParticipants(people, zero, recognitionRates, options);
   ASSERT_EQ(a.values.size(), 7u);
   EXPECT_EQ(a.values, b.values);
   EXPECT_NE(a.values, c.values);
@@ -539,8 +536,7 @@ TEST(StatsInvariants, BootstrapIsDeterministicForASeedAndDiffersForAnother) {
 
 TEST(StatsInvariants, BootstrapOfIdenticalParticipantsHasNoSpread) {
   const std::vector<ConfusionMatrix> same(25, participants(1, 8).front());
-  const BootstrapSamples s =
-      bootstrapParticipants<ConfusionMatrix>(same, ConfusionMatrix(6), recognitionRates);
+  const BootstrapSamples s = bootstrapParticipants(same, ConfusionMatrix(6), recognitionRates);
   ASSERT_EQ(s.resamples, kDefaultBootstrapResamples);
   for (const std::vector<double>& values : s.values) {
     const Interval i = percentileInterval(values);
@@ -560,8 +556,8 @@ TEST(StatsInvariants, BootstrapOfOrderingCountsAndEdgeCases) {
   };
   BootstrapOptions options;
   options.resamples = 50;
-  const BootstrapSamples s = bootstrapParticipants<std::vector<double>>(
-      people, std::vector<double>(o.size(), 0.0), worths, options);
+  const BootstrapSamples s =
+      bootstrapParticipants(people, std::vector<double>(o.size(), 0.0), worths, options);
   ASSERT_EQ(s.values.size(), 4u);
   for (std::size_t r = 0; r < 50; ++r) {
     double sum = 0.0;
@@ -569,8 +565,8 @@ TEST(StatsInvariants, BootstrapOfOrderingCountsAndEdgeCases) {
     EXPECT_NEAR(sum, 1.0, 1e-12);
   }
   // No participants: NaN everywhere, NaN intervals.
-  const BootstrapSamples none = bootstrapParticipants<std::vector<double>>(
-      {}, std::vector<double>(o.size(), 0.0), worths, options);
+  const BootstrapSamples none = bootstrapParticipants(
+      std::vector<std::vector<double>>{}, std::vector<double>(o.size(), 0.0), worths, options);
   ASSERT_EQ(none.values.size(), 4u);
   EXPECT_EQ(countDefined(none.values[0]), 0u);
   EXPECT_TRUE(std::isnan(percentileInterval(none.values[0]).low));
@@ -579,8 +575,7 @@ TEST(StatsInvariants, BootstrapOfOrderingCountsAndEdgeCases) {
   const auto changing = [&](const std::vector<double>&) {
     return std::vector<double>(static_cast<std::size_t>(1 + calls++ % 2), 0.0);
   };
-  EXPECT_THROW(bootstrapParticipants<std::vector<double>>(
-                   people, std::vector<double>(o.size(), 0.0), changing, options),
+  EXPECT_THROW(bootstrapParticipants(people, std::vector<double>(o.size(), 0.0), changing, options),
                AnalysisError);
   EXPECT_THROW(ParticipantSampler(1, 0), AnalysisError);
   EXPECT_THROW(percentileInterval(none.values[0], 1.0), AnalysisError);

@@ -58,8 +58,8 @@ void BM_BootstrapRecognition(benchmark::State& state) {
   const std::vector<ConfusionMatrix>& people = confusionParticipants();
   BootstrapOptions options;
   for (auto _ : state) {
-    const BootstrapSamples s = bootstrapParticipants<ConfusionMatrix>(
-        people, ConfusionMatrix(kDimensions), recognition, options);
+    const BootstrapSamples s =
+        bootstrapParticipants(people, ConfusionMatrix(kDimensions), recognition, options);
     std::vector<Interval> intervals;
     for (const std::vector<double>& v : s.values) intervals.push_back(percentileInterval(v));
     benchmark::DoNotOptimize(intervals.data());
@@ -77,7 +77,7 @@ void BM_BootstrapPlackettLuce(benchmark::State& state) {
   PlackettLuceOptions warm;
   warm.start = plackettLuce(orderings, all).worths;
   for (auto _ : state) {
-    const BootstrapSamples s = bootstrapParticipants<std::vector<double>>(
+    const BootstrapSamples s = bootstrapParticipants(
         people, std::vector<double>(orderings.size(), 0.0), [&](const std::vector<double>& counts) {
           return plackettLuce(orderings, counts, warm).worths;
         });
