@@ -45,6 +45,14 @@ Interval percentileInterval(std::span<const double> values, double conf) {
   return {quantile((1.0 - conf) / 2.0), quantile((1.0 + conf) / 2.0)};
 }
 
+std::vector<Interval> percentileIntervals(const BootstrapSamples& samples, double conf) {
+  std::vector<Interval> out;
+  out.reserve(samples.values.size());
+  for (const std::vector<double>& values : samples.values)
+    out.push_back(percentileInterval(values, conf));
+  return out;
+}
+
 std::size_t countDefined(std::span<const double> values) {
   return static_cast<std::size_t>(
       std::count_if(values.begin(), values.end(), [](double v) { return !std::isnan(v); }));

@@ -110,6 +110,10 @@ BootstrapSamples bootstrapParticipants(const std::vector<Aggregate>& participant
 // Precondition: 0 < conf < 1.
 Interval percentileInterval(std::span<const double> values, double conf = kDefaultConfidence);
 
+// percentileInterval of every statistic of samples, in order.
+std::vector<Interval> percentileIntervals(const BootstrapSamples& samples,
+                                          double conf = kDefaultConfidence);
+
 // How many values are not NaN (the resamples an interval rests on).
 std::size_t countDefined(std::span<const double> values);
 

@@ -529,6 +529,12 @@ TEST(StatsInvariants, BootstrapIsDeterministicForASeedAndDiffersForAnother) {
   // The full sample's overall rate lies inside its 95% interval.
   ConfusionMatrix all(6);
   for (const ConfusionMatrix& m : people) all += m;
+  const std::vector<Interval> intervals = percentileIntervals(a, 0.9);
+  ASSERT_EQ(intervals.size(), a.values.size());
+  for (std::size_t i = 0; i < intervals.size(); ++i) {
+    EXPECT_EQ(intervals[i].low, percentileInterval(a.values[i], 0.9).low);
+    EXPECT_EQ(intervals[i].high, percentileInterval(a.values[i], 0.9).high);
+  }
   const Interval overall = percentileInterval(a.values.back());
   EXPECT_LT(overall.low, recognitionRates(all).back());
   EXPECT_GT(overall.high, recognitionRates(all).back());

@@ -60,8 +60,7 @@ void BM_BootstrapRecognition(benchmark::State& state) {
   for (auto _ : state) {
     const BootstrapSamples s =
         bootstrapParticipants(people, ConfusionMatrix(kDimensions), recognition, options);
-    std::vector<Interval> intervals;
-    for (const std::vector<double>& v : s.values) intervals.push_back(percentileInterval(v));
+    const std::vector<Interval> intervals = percentileIntervals(s);
     benchmark::DoNotOptimize(intervals.data());
   }
   state.counters["resamples"] = static_cast<double>(options.resamples);
@@ -81,8 +80,7 @@ void BM_BootstrapPlackettLuce(benchmark::State& state) {
         people, std::vector<double>(orderings.size(), 0.0), [&](const std::vector<double>& counts) {
           return plackettLuce(orderings, counts, warm).worths;
         });
-    std::vector<Interval> intervals;
-    for (const std::vector<double>& v : s.values) intervals.push_back(percentileInterval(v));
+    const std::vector<Interval> intervals = percentileIntervals(s);
     benchmark::DoNotOptimize(intervals.data());
   }
 }
