@@ -58,6 +58,13 @@ target_link_libraries(cli_tests PRIVATE gesturelab::cli GTest::gtest_main gestur
 gesturelab_test_data(cli_tests)
 gtest_discover_tests(cli_tests PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
 
+# The analysis statistics against scipy's values (tests/analysis/fixtures/) and their invariants.
+add_executable(analysis_tests analysis/stats_test.cpp)
+target_link_libraries(analysis_tests PRIVATE gesturelab::analysis_stats GTest::gtest_main
+                      gesturelab::options)
+gesturelab_test_data(analysis_tests)
+gtest_discover_tests(analysis_tests PROPERTIES LABELS analysis DISCOVERY_TIMEOUT 60)
+
 # Command-line behaviour, exercised through the real executable.
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:gesturelab>
          ${PROJECT_SOURCE_DIR})
@@ -82,9 +89,10 @@ set_tests_properties(mp4_chromium PROPERTIES LABELS outside TIMEOUT 120)
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
-  add_executable(gesturelab_bench bench/synth_bench.cpp bench/render_bench.cpp)
+  add_executable(gesturelab_bench bench/synth_bench.cpp bench/render_bench.cpp
+                 bench/analysis_bench.cpp)
   target_link_libraries(gesturelab_bench PRIVATE gesturelab::synth gesturelab::render
-                        benchmark::benchmark gesturelab::options)
+                        gesturelab::analysis_stats benchmark::benchmark gesturelab::options)
   gesturelab_test_data(gesturelab_bench)
   set_target_properties(gesturelab_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 endif()
