@@ -53,6 +53,7 @@ find_package(PkgConfig REQUIRED)
 add_subdirectory(base)
 add_subdirectory(synth)
 add_subdirectory(render)
+add_subdirectory(study)
 add_subdirectory(analysis)
 add_subdirectory(cli)
 

@@ -1,6 +1,9 @@
 # The one `gesturelab` executable: wires the modules together, nothing else.
 # gesturelab_cli: the command line's pieces that the tests link too (data lookup, options).
 add_library(gesturelab_cli STATIC data_lookup.cpp expressivity_options.cpp compare_command.cpp)
+# The study and analysis commands (and the demo's study step).
+target_sources(gesturelab_cli PRIVATE analyze_command.cpp study_command.cpp)
+target_link_libraries(gesturelab_cli PUBLIC gesturelab::analysis gesturelab::study)
 add_library(gesturelab::cli ALIAS gesturelab_cli)
 target_link_libraries(gesturelab_cli PUBLIC gesturelab::synth CLI11::CLI11 gesturelab::options)
 

@@ -9,9 +9,11 @@
 #include <utility>
 #include <vector>
 
+#include "cli/analyze_command.h"
 #include "cli/compare_command.h"
 #include "cli/data_lookup.h"
 #include "cli/expressivity_options.h"
+#include "cli/study_command.h"
 #include "render/clip.h"
 #include "render/composite.h"
 #include "render/encoder.h"
@@ -219,6 +221,7 @@ int demo(const std::string& out_dir, const synth::DataDir& data) {
       "\nwrote %s/{neutral,abrupt}.{json,bvh,bap,wav,mp4,png}, {neutral,abrupt}_sheet.png,\n"
       "      pair_neutral_abrupt.mp4 (A = neutral, B = abrupt)\n",
       out_dir.c_str());
+  cli::demoStudy(out_dir, std::cout);
   return 0;
 }
 
@@ -347,6 +350,11 @@ int main(int argc, char** argv) {
   cli::CompareCommand cc;
   CLI::App* compare_cmd = cc.add(app);
 
+  cli::AnalyzeCommand ac;
+  CLI::App* analyze_cmd = ac.add(app);
+  cli::StudyCommand stc;
+  CLI::App* study_cmd = stc.add(app);
+
   std::string demo_out = "out/demo";
   CLI::App* demo_cmd = app.add_subcommand("demo", "the main job on built-in data");
   demo_cmd->add_option("--out", demo_out, "output directory")->capture_default_str();
@@ -390,6 +398,8 @@ int main(int argc, char** argv) {
     }
     if (*compare_cmd)
       return cc.run([&] { return findData(*data_flag, data_option).dir; }, std::cout);
+    if (*analyze_cmd) return ac.run(std::cout);
+    if (*study_cmd) return stc.run(std::cout);
     if (*render_cmd) return runRender(rc, findData(*data_flag, data_option).dir);
     if (*demo_cmd) return demo(demo_out, findData(*data_flag, data_option).dir);
   } catch (const synth::SynthError& e) {

@@ -1,0 +1,489 @@
+#include "analysis/database.h"
+
+#include <sqlite3.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <unordered_map>
+
+#include "analysis/error.h"
+
+namespace gesturelab::analysis {
+
+std::optional<int> dimensionIndex(std::string_view name) {
+  for (int i = 0; i < kDimensionCount; ++i)
+    if (kDimensionNames[i] == name) return i;
+  return std::nullopt;
+}
+std::optional<int> directionIndex(std::string_view name) {
+  for (int i = 0; i < 2; ++i)
+    if (kDirectionNames[i] == name) return i;
+  return std::nullopt;
+}
+std::optional<int> roleIndex(std::string_view name) {
+  for (int i = 0; i < kRoleCount; ++i)
+    if (kRoleNames[i] == name) return i;
+  return std::nullopt;
+}
+std::optional<int> intentIndex(std::string_view name) {
+  for (int i = 0; i < kIntentCount; ++i)
+    if (kIntentNames[i] == name) return i;
+  return std::nullopt;
+}
+std::optional<TrialKind> trialKind(std::string_view name) {
+  for (int i = 0; i < 4; ++i)
+    if (kTrialKindNames[i] == name) return static_cast<TrialKind>(i);
+  return std::nullopt;
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct DbClose {
+  void operator()(sqlite3* db) const { sqlite3_close_v2(db); }
+};
+struct StmtFinalize {
+  void operator()(sqlite3_stmt* s) const { sqlite3_finalize(s); }
+};
+using Db = std::unique_ptr<sqlite3, DbClose>;
+using Stmt = std::unique_ptr<sqlite3_stmt, StmtFinalize>;
+
+// The documented tables and columns (formats.md section 14), the minimum a study database has.
+const std::vector<std::pair<std::string, std::vector<std::string>>> kRequired = {
+    {"participants", {"id", "external_id", "seed", "created_at", "completed_at"}},
+    {"trials",
+     {"participant_id", "idx", "kind", "stimulus_ids", "correct_dimension", "correct_direction",
+      "intent"}},
+    {"responses",
+     {"participant_id", "trial_idx", "answered_at", "rt_ms", "dimension", "direction", "ranking",
+      "plays"}},
+};
+
+// `path` as a file: URI (RFC 3986 percent-encoding of everything but unreserved characters and
+// '/'), absolute so that a relative path with a ':' cannot be read as a URI scheme.
+std::string fileUri(const std::string& path, const std::string& query) {
+  const std::string abs = fs::absolute(path).lexically_normal().string();
+  std::string uri = "file:";
+  for (unsigned char c : abs) {
+    if (std::isalnum(c) || c == '-' || c == '.' || c == '_' || c == '~' || c == '/') {
+      uri += static_cast<char>(c);
+    } else {
+      char buf[4];
+      std::snprintf(buf, sizeof buf, "%%%02X", c);
+      uri += buf;
+    }
+  }
+  return uri + "?" + query;
+}
+
+std::string quote(const std::string& s) { return "'" + s + "'"; }
+
+class Reader {
+ public:
+  explicit Reader(std::string path) : path_(std::move(path)) {}
+
+  [[noreturn]] void fail(const std::string& message) const { throw AnalysisError(path_, message); }
+
+  void open() {
+    std::error_code ec;
+    if (!fs::exists(path_, ec)) fail("no such file");
+    if (!fs::is_regular_file(path_, ec)) fail("not a regular file");
+    // The header (sqlite.org/fileformat.html §1.3): the magic string, and bytes 18 and 19 (the
+    // write and read format versions) are 2 for a WAL database.
+    std::ifstream in(path_, std::ios::binary);
+    if (!in) fail("cannot be read");
+    char header[100] = {};
+    in.read(header, sizeof header);
+    const std::streamsize got = in.gcount();
+    if (got == 0) fail("empty file: not a GestureLab study database");
+    if (got < 100 || std::string_view(header, 16) != std::string_view("SQLite format 3\0", 16))
+      fail("not a SQLite database");
+    const bool wal = header[18] == 2 || header[19] == 2;
+    std::string query = "mode=ro";
+    if (wal) {
+      const bool has_wal = fs::exists(path_ + "-wal", ec);
+      const bool has_shm = fs::exists(path_ + "-shm", ec);
+      if (has_wal && !has_shm)
+        fail("a WAL database with a -wal file but no -shm (not closed cleanly); reading it would "
+             "create the -shm beside it: open it once with the study runner or sqlite3 to recover "
+             "it");
+      // Closed cleanly: everything is in the main file, and immutable=1 keeps SQLite from
+      // creating a -wal and -shm beside it.
+      if (!has_wal) query += "&immutable=1";
+    }
+    sqlite3* db = nullptr;
+    const int rc = sqlite3_open_v2(fileUri(path_, query).c_str(), &db,
+                                   SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr);
+    db_.reset(db);
+    if (rc != SQLITE_OK) fail(std::string("cannot open read-only: ") + sqlite3_errstr(rc));
+    sqlite3_extended_result_codes(db_.get(), 1);
+    sqlite3_busy_timeout(db_.get(), 5000);
+  }
+
+  Stmt prepare(const std::string& sql) {
+    sqlite3_stmt* s = nullptr;
+    if (sqlite3_prepare_v2(db_.get(), sql.c_str(), -1, &s, nullptr) != SQLITE_OK)
+      fail("cannot query (" + sql + "): " + sqlite3_errmsg(db_.get()));
+    return Stmt(s);
+  }
+
+  // Steps; true for a row, false at the end, an error otherwise.
+  bool step(sqlite3_stmt* s) {
+    const int rc = sqlite3_step(s);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    fail(std::string("cannot read: ") + sqlite3_errmsg(db_.get()));
+  }
+
+  int userVersion() {
+    Stmt s = prepare("PRAGMA user_version");
+    if (!step(s.get())) fail("cannot read PRAGMA user_version");
+    return sqlite3_column_int(s.get(), 0);
+  }
+
+  // The columns of `table`; empty when there is no such table.
+  std::set<std::string> columns(const std::string& table) {
+    Stmt s = prepare("SELECT name FROM pragma_table_info(?1)");
+    sqlite3_bind_text(s.get(), 1, table.c_str(), -1, SQLITE_TRANSIENT);
+    std::set<std::string> names;
+    while (step(s.get()))
+      names.insert(reinterpret_cast<const char*>(sqlite3_column_text(s.get(), 0)));
+    return names;
+  }
+
+  StudyData read() {
+    open();
+    StudyData data;
+    data.path = path_;
+    data.schema_version = userVersion();
+    if (data.schema_version > kMaxSchemaVersion)
+      fail("written by a newer schema version " + std::to_string(data.schema_version) +
+           "; this gesturelab reads up to " + std::to_string(kMaxSchemaVersion));
+    if (data.schema_version < 0)
+      fail("schema version " + std::to_string(data.schema_version) + " is not one of ours");
+    std::vector<std::string> missing;
+    for (const auto& [table, cols] : kRequired) {
+      const std::set<std::string> have = columns(table);
+      if (have.empty()) {
+        missing.push_back("table " + table);
+        continue;
+      }
+      for (const std::string& c : cols)
+        if (!have.contains(c)) missing.push_back("column " + table + "." + c);
+    }
+    if (!missing.empty()) {
+      std::string list;
+      for (const std::string& m : missing) list += (list.empty() ? "" : ", ") + m;
+      fail("not a GestureLab study database (formats.md section 14): missing " + list);
+    }
+    readParticipants(data);
+    readStimuli(data);
+    readTrials(data);
+    readResponses(data);
+    readSimulation(data);
+    if (data.responses.empty()) fail("no responses: nothing to analyse");
+    return data;
+  }
+
+ private:
+  // Column accessors: `where` names the row ("trials (participant_id='p1', idx=3)").
+  std::optional<std::string> text(sqlite3_stmt* s, int i, const std::string& where,
+                                  const std::string& column) {
+    const int type = sqlite3_column_type(s, i);
+    if (type == SQLITE_NULL) return std::nullopt;
+    if (type == SQLITE_BLOB) fail(where + ", column " + column + ": a BLOB, expected text");
+    const unsigned char* t = sqlite3_column_text(s, i);
+    return std::string(reinterpret_cast<const char*>(t),
+                       static_cast<std::size_t>(sqlite3_column_bytes(s, i)));
+  }
+  std::string requiredText(sqlite3_stmt* s, int i, const std::string& where,
+                           const std::string& column) {
+    std::optional<std::string> t = text(s, i, where, column);
+    if (!t) fail(where + ", column " + column + ": NULL, expected a value");
+    return *t;
+  }
+  std::optional<std::int64_t> integer(sqlite3_stmt* s, int i, const std::string& where,
+                                      const std::string& column) {
+    const int type = sqlite3_column_type(s, i);
+    if (type == SQLITE_NULL) return std::nullopt;
+    if (type != SQLITE_INTEGER)
+      fail(where + ", column " + column + ": '" + *text(s, i, where, column) +
+           "' is not an integer");
+    return sqlite3_column_int64(s, i);
+  }
+  double real(sqlite3_stmt* s, int i, const std::string& where, const std::string& column) {
+    const int type = sqlite3_column_type(s, i);
+    if (type != SQLITE_INTEGER && type != SQLITE_FLOAT)
+      fail(where + ", column " + column + ": expected a number");
+    return sqlite3_column_double(s, i);
+  }
+  // A value of a documented set: its index, an error naming the set otherwise.
+  template <class Parse, class Names>
+  std::optional<int> named(const std::optional<std::string>& value, Parse parse,
+                           const Names& names, const char* what, const std::string& where,
+                           const std::string& column) {
+    if (!value) return std::nullopt;
+    const std::optional<int> index = parse(*value);
+    if (!index) {
+      std::string list;
+      for (std::string_view n : names) list += (list.empty() ? "" : ", ") + std::string(n);
+      fail(where + ", column " + column + ": unknown " + what + " '" + *value + "' (expected " +
+           list + ")");
+    }
+    return index;
+  }
+  std::vector<std::string> stringArray(const std::string& json, const std::string& where,
+                                       const std::string& column) {
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(json);
+    } catch (const nlohmann::json::parse_error& e) {
+      fail(where + ", column " + column + ": not valid JSON (" + e.what() + ")");
+    }
+    if (!j.is_array()) fail(where + ", column " + column + ": expected a JSON array of strings");
+    std::vector<std::string> out;
+    for (const nlohmann::json& e : j) {
+      if (!e.is_string()) fail(where + ", column " + column + ": expected a JSON array of strings");
+      out.push_back(e.get<std::string>());
+    }
+    return out;
+  }
+
+  void readParticipants(StudyData& data) {
+    Stmt s = prepare(
+        "SELECT id, external_id, seed, created_at, completed_at FROM participants ORDER BY id");
+    while (step(s.get())) {
+      const std::string where0 = "participants (row " + std::to_string(data.participants.size() + 1) + ")";
+      Participant p;
+      p.id = requiredText(s.get(), 0, where0, "id");
+      const std::string where = "participants (id=" + quote(p.id) + ")";
+      p.external_id = text(s.get(), 1, where, "external_id");
+      p.seed = integer(s.get(), 2, where, "seed");
+      p.created_at = text(s.get(), 3, where, "created_at").value_or("");
+      p.completed_at = text(s.get(), 4, where, "completed_at");
+      if (!participant_index_.emplace(p.id, static_cast<int>(data.participants.size())).second)
+        fail(where + ": the id appears twice");
+      data.participants.push_back(std::move(p));
+    }
+  }
+
+  void readStimuli(StudyData& data) {
+    const std::set<std::string> have = columns("stimuli");
+    if (have.empty() || !have.contains("id")) return;
+    data.has_stimuli_table = true;
+    const std::vector<std::string> wanted = {"kind",      "utterance", "role",   "dimension",
+                                             "direction", "intent",    "members"};
+    std::string sql = "SELECT id";
+    for (const std::string& c : wanted) sql += have.contains(c) ? ", " + c : ", NULL";
+    Stmt s = prepare(sql + " FROM stimuli ORDER BY id");
+    while (step(s.get())) {
+      const std::string id = requiredText(s.get(), 0, "stimuli", "id");
+      const std::string where = "stimuli (id=" + quote(id) + ")";
+      Stimulus st;
+      st.kind = text(s.get(), 1, where, "kind").value_or("");
+      st.utterance = text(s.get(), 2, where, "utterance");
+      st.role = text(s.get(), 3, where, "role");
+      st.dimension = text(s.get(), 4, where, "dimension");
+      st.direction = text(s.get(), 5, where, "direction");
+      st.intent = text(s.get(), 6, where, "intent");
+      if (const auto members = text(s.get(), 7, where, "members"))
+        st.members = stringArray(*members, where, "members");
+      data.stimuli.emplace(id, std::move(st));
+    }
+  }
+
+  void readTrials(StudyData& data) {
+    Stmt s = prepare(
+        "SELECT participant_id, idx, kind, stimulus_ids, correct_dimension, correct_direction, "
+        "intent FROM trials ORDER BY participant_id, idx");
+    while (step(s.get())) {
+      const std::string row = "trials (row " + std::to_string(data.trials.size() + 1) + ")";
+      const std::string pid = requiredText(s.get(), 0, row, "participant_id");
+      const std::optional<std::int64_t> idx = integer(s.get(), 1, row, "idx");
+      if (!idx) fail(row + ", column idx: NULL, expected a value");
+      const std::string where =
+          "trials (participant_id=" + quote(pid) + ", idx=" + std::to_string(*idx) + ")";
+      Trial t;
+      t.idx = *idx;
+      const auto p = participant_index_.find(pid);
+      if (p == participant_index_.end()) fail(where + ": no participant " + quote(pid));
+      t.participant = p->second;
+      const std::string kind = requiredText(s.get(), 2, where, "kind");
+      const std::optional<TrialKind> k = trialKind(kind);
+      if (!k)
+        fail(where + ", column kind: unknown kind '" + kind +
+             "' (expected practice, forced_choice, ranking or attention)");
+      t.kind = *k;
+      t.stimulus_ids =
+          stringArray(requiredText(s.get(), 3, where, "stimulus_ids"), where, "stimulus_ids");
+      t.correct_dimension = named(text(s.get(), 4, where, "correct_dimension"), dimensionIndex,
+                                  kDimensionNames, "dimension", where, "correct_dimension");
+      t.correct_direction = named(text(s.get(), 5, where, "correct_direction"), directionIndex,
+                                  kDirectionNames, "direction", where, "correct_direction");
+      t.intent = named(text(s.get(), 6, where, "intent"), intentIndex, kIntentNames, "intent",
+                       where, "intent");
+      if (t.kind == TrialKind::kForcedChoice && (!t.correct_dimension || !t.correct_direction))
+        fail(where + ": a forced-choice trial needs correct_dimension and correct_direction");
+      if (t.kind == TrialKind::kRanking && !t.intent)
+        fail(where + ", column intent: NULL, a ranking trial needs its intent");
+      t.utterance = trialUtterance(t.stimulus_ids, data.stimuli);
+      trial_index_.emplace(pid + '\x1f' + std::to_string(t.idx), static_cast<int>(data.trials.size()));
+      data.trials.push_back(std::move(t));
+    }
+  }
+
+  void readResponses(StudyData& data) {
+    data.has_attention_column = columns("responses").contains("attention_passed");
+    Stmt s = prepare(std::string("SELECT participant_id, trial_idx, answered_at, rt_ms, "
+                                 "dimension, direction, ranking, plays, ") +
+                     (data.has_attention_column ? "attention_passed" : "NULL") +
+                     " FROM responses ORDER BY participant_id, trial_idx");
+    while (step(s.get())) {
+      const std::string row = "responses (row " + std::to_string(data.responses.size() + 1) + ")";
+      const std::string pid = requiredText(s.get(), 0, row, "participant_id");
+      const std::optional<std::int64_t> idx = integer(s.get(), 1, row, "trial_idx");
+      if (!idx) fail(row + ", column trial_idx: NULL, expected a value");
+      const std::string where =
+          "responses (participant_id=" + quote(pid) + ", trial_idx=" + std::to_string(*idx) + ")";
+      const auto t = trial_index_.find(pid + '\x1f' + std::to_string(*idx));
+      if (t == trial_index_.end()) fail(where + ": no such trial in the trials table");
+      const Trial& trial = data.trials[t->second];
+      Response r;
+      r.trial = t->second;
+      r.answered_at = text(s.get(), 2, where, "answered_at").value_or("");
+      r.rt_ms = integer(s.get(), 3, where, "rt_ms");
+      r.dimension = named(text(s.get(), 4, where, "dimension"), dimensionIndex, kDimensionNames,
+                          "dimension", where, "dimension");
+      r.direction = named(text(s.get(), 5, where, "direction"), directionIndex, kDirectionNames,
+                          "direction", where, "direction");
+      if (const auto ranking = text(s.get(), 6, where, "ranking")) {
+        const std::vector<std::string> roles = stringArray(*ranking, where, "ranking");
+        std::array<int, kRoleCount> order{};
+        std::array<bool, kRoleCount> seen{};
+        bool ok = roles.size() == kRoleCount;
+        for (std::size_t i = 0; ok && i < roles.size(); ++i) {
+          const std::optional<int> role = roleIndex(roles[i]);
+          ok = role && !seen[*role];
+          if (ok) {
+            seen[*role] = true;
+            order[i] = *role;
+          }
+        }
+        if (!ok)
+          fail(where + ", column ranking: " + *ranking +
+               " is not an order of the four roles neutral, strong, slight, inconsistent");
+        r.ranking = order;
+      }
+      r.plays = integer(s.get(), 7, where, "plays");
+      if (const auto passed = integer(s.get(), 8, where, "attention_passed")) {
+        if (*passed != 0 && *passed != 1)
+          fail(where + ", column attention_passed: " + std::to_string(*passed) +
+               ", expected 0 or 1");
+        r.attention_passed = *passed == 1;
+      }
+      switch (trial.kind) {
+        case TrialKind::kForcedChoice:
+          if (!r.dimension || !r.direction)
+            fail(where + ": a forced-choice answer needs a dimension and a direction");
+          break;
+        case TrialKind::kRanking:
+          if (!r.ranking) fail(where + ", column ranking: NULL, a ranking trial's answer");
+          break;
+        case TrialKind::kAttention:
+          if (!r.attention_passed && !trial.correct_dimension)
+            fail(where + ": an attention check without attention_passed or the trial's "
+                         "correct_dimension cannot be judged");
+          break;
+        case TrialKind::kPractice:
+          break;
+      }
+      data.responses.push_back(std::move(r));
+    }
+  }
+
+  void readSimulation(StudyData& data) {
+    if (const auto have = columns("simulation_expectations");
+        have.contains("dimension") && have.contains("expected_rate") &&
+        have.contains("expected_direction_rate")) {
+      Stmt s = prepare(
+          "SELECT dimension, expected_rate, expected_direction_rate FROM simulation_expectations");
+      while (step(s.get())) {
+        Expectation e;
+        e.dimension = requiredText(s.get(), 0, "simulation_expectations", "dimension");
+        const std::string where = "simulation_expectations (dimension=" + quote(e.dimension) + ")";
+        if (e.dimension != "all" && !dimensionIndex(e.dimension))
+          fail(where + ": unknown dimension");
+        e.rate = real(s.get(), 1, where, "expected_rate");
+        e.direction_rate = real(s.get(), 2, where, "expected_direction_rate");
+        data.expectations.push_back(e);
+      }
+    }
+    if (const auto have = columns("simulation_ranking");
+        have.contains("intent") && have.contains("role") && have.contains("worth") &&
+        have.contains("expected_mean_rank") && have.contains("expected_first_share")) {
+      Stmt s = prepare(
+          "SELECT intent, role, worth, expected_mean_rank, expected_first_share FROM "
+          "simulation_ranking");
+      while (step(s.get())) {
+        const std::string intent = requiredText(s.get(), 0, "simulation_ranking", "intent");
+        const std::string role = requiredText(s.get(), 1, "simulation_ranking", "role");
+        const std::string where =
+            "simulation_ranking (intent=" + quote(intent) + ", role=" + quote(role) + ")";
+        RankingExpectation e;
+        e.intent = *named(std::optional(intent), intentIndex, kIntentNames, "intent", where,
+                          "intent");
+        e.role = *named(std::optional(role), roleIndex, kRoleNames, "role", where, "role");
+        e.worth = real(s.get(), 2, where, "worth");
+        e.mean_rank = real(s.get(), 3, where, "expected_mean_rank");
+        e.first_share = real(s.get(), 4, where, "expected_first_share");
+        data.ranking_expectations.push_back(e);
+      }
+    }
+    if (const auto have = columns("simulation_info"); have.contains("key") && have.contains("value")) {
+      Stmt s = prepare("SELECT key, value FROM simulation_info ORDER BY key");
+      while (step(s.get()))
+        data.simulation_info[requiredText(s.get(), 0, "simulation_info", "key")] =
+            text(s.get(), 1, "simulation_info", "value").value_or("");
+    }
+  }
+
+  std::string path_;
+  Db db_;
+  std::unordered_map<std::string, int> participant_index_;
+  std::unordered_map<std::string, int> trial_index_;
+};
+
+std::string idFallback(std::string id) {
+  for (std::string_view prefix : {"pair-", "ranked-"})
+    if (id.starts_with(prefix)) {
+      id = id.substr(prefix.size());
+      break;
+    }
+  const std::size_t dash = id.find('-');
+  return dash == std::string::npos ? id : id.substr(0, dash);
+}
+
+}  // namespace
+
+std::string trialUtterance(const std::vector<std::string>& stimulus_ids,
+                           const std::map<std::string, Stimulus>& stimuli) {
+  for (const std::string& id : stimulus_ids) {
+    const auto it = stimuli.find(id);
+    if (it == stimuli.end()) continue;
+    if (it->second.utterance) return *it->second.utterance;
+    for (const std::string& m : it->second.members) {
+      const auto member = stimuli.find(m);
+      if (member != stimuli.end() && member->second.utterance) return *member->second.utterance;
+    }
+  }
+  return stimulus_ids.empty() ? std::string() : idFallback(stimulus_ids.front());
+}
+
+StudyData readStudy(const std::string& path) { return Reader(path).read(); }
+
+}  // namespace gesturelab::analysis

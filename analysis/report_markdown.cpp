@@ -1,0 +1,206 @@
+#include "analysis/report_markdown.h"
+
+#include <filesystem>
+
+#include "analysis/paper_figures.h"
+#include "analysis/report_text.h"
+
+namespace gesturelab::analysis {
+namespace {
+
+using text::fixed;
+using text::md;
+using text::percent;
+using text::percentInterval;
+using text::pValue;
+
+const Expectation* expectationFor(const StudyData& data, const std::string& dimension) {
+  for (const Expectation& e : data.expectations)
+    if (e.dimension == dimension) return &e;
+  return nullptr;
+}
+
+const RankingExpectation* rankingExpectationFor(const StudyData& data, int intent, int role) {
+  for (const RankingExpectation& e : data.ranking_expectations)
+    if (e.intent == intent && e.role == role) return &e;
+  return nullptr;
+}
+
+std::string paperText(const std::string& dimension) {
+  const double rate = paperRate(dimension);
+  return std::isnan(rate) ? "no figure" : percent(rate);
+}
+
+}  // namespace
+
+std::string markdownReport(const StudyData& data, const Analysis& a) {
+  std::string o;
+  const bool simulated = !data.expectations.empty();
+  o += "# GestureLab analysis of " + md(std::filesystem::path(data.path).filename().string()) +
+       "\n\n";
+  std::size_t completed = 0;
+  for (const ParticipantSummary& p : a.participants) completed += p.completed ? 1 : 0;
+  o += "Schema version " + std::to_string(data.schema_version) + "; " +
+       std::to_string(a.participants.size()) + " participants (" + std::to_string(completed) +
+       " completed), " + std::to_string(a.included_participants) + " analysed; " +
+       std::to_string(data.responses.size()) + " responses, of which " +
+       std::to_string(a.forced_choice_responses) + " forced-choice and " +
+       std::to_string(a.ranking_responses) + " ranking responses analysed, " +
+       std::to_string(a.practice_responses) + " practice responses left out, " +
+       std::to_string(a.excluded_responses) + " responses of excluded participants left out.\n\n";
+  o += "Options: incomplete participants " +
+       std::string(a.options.include_incomplete ? "kept" : "left out") +
+       "; at most " + std::to_string(a.options.max_failed_checks) +
+       " failed attention checks" +
+       (a.attention_recorded ? "" : " (the study recorded no attention checks)") + "; " +
+       (a.options.bootstrap_resamples > 0
+            ? std::to_string(a.options.bootstrap_resamples) +
+                  " participant bootstrap resamples, seed " + std::to_string(a.options.seed)
+            : std::string("no bootstrap")) +
+       ".\n\n";
+  if (!data.simulation_info.empty()) {
+    o += "Simulated study:";
+    for (const auto& [k, v] : data.simulation_info) o += " " + md(k) + " = " + md(v) + ";";
+    o += "\n\n";
+  }
+
+  o += "## Exclusions\n\n";
+  bool any = false;
+  for (const ParticipantSummary& p : a.participants) {
+    if (p.included) continue;
+    if (!any) o += "| participant | reason |\n| --- | --- |\n";
+    any = true;
+    o += "| " + md(p.id) + " | " + md(p.exclusion) + " |\n";
+  }
+  o += any ? "\n" : "No participant was excluded.\n\n";
+
+  o += "## Single-parameter test: recognition\n\n";
+  o += "A response is correct when it names the dimension that changed (the paper's measure); "
+       "the direction rate is the share of those that also name the direction. Intervals are "
+       "95% two-sided; p is the one-sided binomial test against chance (1/6; 1/12 for dimension "
+       "and direction).\n\n";
+  o += "| dimension | n | correct | rate | Wilson 95% | Clopper-Pearson 95% | p (> 1/6) | Hu "
+       "(chance) | direction | both | p both (> 1/12) | bootstrap 95% | paper §6 |";
+  if (simulated) o += " expected |";
+  o += "\n| --- | ---: | ---: | ---: | --- | --- | ---: | --- | ---: | ---: | ---: | --- | ---: |";
+  if (simulated) o += " ---: |";
+  o += "\n";
+  for (const RecognitionRow& r : a.recognition) {
+    o += "| " + r.dimension + " | " + std::to_string(r.n) + " | " +
+         std::to_string(r.dimension_correct) + " | " + percent(r.dimension_rate) + " | " +
+         percentInterval(r.wilson.low, r.wilson.high) + " | " +
+         percentInterval(r.clopper_pearson.low, r.clopper_pearson.high) + " | " +
+         pValue(r.p_binomial) + " | " + fixed(r.hu, 3) + " (" + fixed(r.hu_chance, 3) + ") | " +
+         percent(r.direction_rate) + " | " + std::to_string(r.both_correct) + " | " +
+         pValue(r.p_binomial_both) + " | " +
+         percentInterval(r.boot_dimension_rate.low, r.boot_dimension_rate.high) + " | " +
+         paperText(r.dimension) + " |";
+    if (simulated) {
+      const Expectation* e = expectationFor(data, r.dimension);
+      o += " " + (e ? percent(e->rate) : std::string("–")) + " |";
+    }
+    o += "\n";
+  }
+  o += "\nThe paper (§6): " + std::to_string(kPaperSingleParameterParticipants) +
+       " participants; ";
+  for (int d = 0; d < kDimensionCount; ++d)
+    o += std::string(kDimensionTitles[d]) + " " + paperText(std::string(kDimensionNames[d])) +
+         " (" + std::string(kPaperDimensionRemarks[d]) + ")" + (d + 1 < kDimensionCount ? "; " : ".");
+  o += "\n\n";
+  o += "Agreement over the confusion matrix: Cohen's kappa " + fixed(a.kappa, 3) +
+       "; chi-square test of independence " + fixed(a.chi_square.statistic, 2) + " (df " +
+       std::to_string(a.chi_square.df) + "), p = " + pValue(a.chi_square.p) + ".\n\n";
+
+  o += "### Confusion matrix (true × answered: count, row %)\n\n| true \\ answered |";
+  for (std::string_view n : kDimensionNames) o += " " + std::string(n) + " |";
+  o += " n |\n| --- |";
+  for (int j = 0; j <= kDimensionCount; ++j) o += " ---: |";
+  o += "\n";
+  const std::vector<double> pct = rowPercentages(a.confusion);
+  for (int t = 0; t < kDimensionCount; ++t) {
+    o += "| " + std::string(kDimensionNames[t]) + " |";
+    for (int j = 0; j < kDimensionCount; ++j) {
+      const std::string cell = std::to_string(a.confusion.count(t, j)) + " (" +
+                               fixed(pct[t * kDimensionCount + j], 1) + ")";
+      o += " " + (t == j ? "**" + cell + "**" : cell) + " |";
+    }
+    o += " " + std::to_string(a.confusion.rowTotal(t)) + " |\n";
+  }
+  o += "\n";
+
+  const auto splits = [&](const std::vector<SplitRow>& rows, const std::string& by) {
+    o += "### Recognition by " + by + "\n\n| " + by + " |";
+    for (std::string_view n : kDimensionNames) o += " " + std::string(n) + " |";
+    o += " all |\n| --- |";
+    for (int j = 0; j <= kDimensionCount; ++j) o += " ---: |";
+    o += "\n";
+    for (std::size_t i = 0; i < rows.size(); i += kDimensionCount + 1) {
+      o += "| " + md(rows[i].group) + " |";
+      for (int j = 0; j <= kDimensionCount; ++j) {
+        const SplitRow& r = rows[i + j];
+        o += " " + percent(r.dimension_rate) + " (" + std::to_string(r.n) + ") |";
+      }
+      o += "\n";
+    }
+    o += "\n";
+  };
+  splits(a.by_utterance, "utterance");
+  splits(a.by_direction, "direction");
+  o += "The direction is the trial's correct_direction: the change from the first clip to the "
+       "second.\n\n";
+
+  o += "## Combined test: rankings\n\n";
+  o += "Rank 1 is the most appropriate for the intent. Friedman's test (tie-corrected) and "
+       "Kendall's W test whether the roles differ; Page's L tests the predicted order strong > "
+       "slight > neutral > inconsistent on appropriateness (5 − rank); worths are Plackett-Luce "
+       "(Hunter 2004's MM algorithm), with participant-bootstrap 95% intervals.\n\n";
+  for (int i = 0; i < kIntentCount; ++i) {
+    const RankingTestRow& t = a.ranking_tests[i];
+    o += "### " + std::string(kIntentNames[i]) + " (" + std::to_string(t.m) + " rankings)\n\n";
+    o += "| role | mean rank | first | rank 1 | rank 2 | rank 3 | rank 4 | worth | bootstrap "
+         "95% |";
+    if (!data.ranking_expectations.empty()) o += " expected worth | expected mean rank |";
+    o += "\n| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |";
+    if (!data.ranking_expectations.empty()) o += " ---: | ---: |";
+    o += "\n";
+    for (const RankingRow& r : a.ranking) {
+      if (r.intent != i) continue;
+      o += "| " + std::string(kRoleNames[r.role]) + " | " + fixed(r.mean_rank, 2) + " | " +
+           percent(r.first_share) + " |";
+      for (std::int64_t c : r.rank_counts) o += " " + std::to_string(c) + " |";
+      o += " " + fixed(r.worth, 3) + " | " +
+           (std::isnan(r.boot_worth.low)
+                ? std::string("–")
+                : "[" + fixed(r.boot_worth.low, 3) + ", " + fixed(r.boot_worth.high, 3) + "]") +
+           " |";
+      if (!data.ranking_expectations.empty()) {
+        const RankingExpectation* e = rankingExpectationFor(data, i, r.role);
+        o += " " + (e ? fixed(e->worth, 3) : "–") + " | " + (e ? fixed(e->mean_rank, 2) : "–") +
+             " |";
+      }
+      o += "\n";
+    }
+    o += "\nFriedman chi2 = " + fixed(t.friedman.statistic, 3) + " (df " +
+         std::to_string(t.friedman.df) + "), p = " + pValue(t.friedman.p) + "; Kendall's W = " +
+         fixed(t.friedman.kendall_w, 3) + "; Page's L = " + fixed(t.page.l, 1) + ", p = " +
+         pValue(t.page.p) + (t.m > 0 ? std::string(" (") + toString(t.page.method) + ")" : "") +
+         ". The paper (§6, " + std::to_string(kPaperRankingParticipants) + " participants): " +
+         std::string(kPaperRankingFindings[i]) + ".\n\n";
+    o += "| pair | n (non-zero) | W+ | W− | p | p (Holm) |\n| --- | ---: | ---: | ---: | ---: | "
+         "---: |\n";
+    for (const PostHocRow& r : a.posthoc) {
+      if (r.intent != i) continue;
+      o += "| " + std::string(kRoleNames[r.role_a]) + " vs " + std::string(kRoleNames[r.role_b]) +
+           " | " + std::to_string(r.wilcoxon.nonzero) + " | " + fixed(r.wilcoxon.w_plus, 1) +
+           " | " + fixed(r.wilcoxon.w_minus, 1) + " | " + pValue(r.wilcoxon.p) + " | " +
+           pValue(r.p_holm) + " |\n";
+    }
+    o += "\n";
+  }
+  o += "## Files\n\nrecognition.csv, confusion.csv, agreement.csv, recognition_by_utterance.csv, "
+       "recognition_by_direction.csv, participants.csv, ranking.csv, ranking_tests.csv, "
+       "ranking_posthoc.csv, responses_long.csv (docs/formats.md section 15), report.html.\n";
+  return o;
+}
+
+}  // namespace gesturelab::analysis
