@@ -109,9 +109,10 @@ class Reader {
       const bool has_wal = fs::exists(path_ + "-wal", ec);
       const bool has_shm = fs::exists(path_ + "-shm", ec);
       if (has_wal && !has_shm)
-        fail("a WAL database with a -wal file but no -shm (not closed cleanly); reading it would "
-             "create the -shm beside it: open it once with the study runner or sqlite3 to recover "
-             "it");
+        fail(
+            "a WAL database with a -wal file but no -shm (not closed cleanly); reading it would "
+            "create the -shm beside it: open it once with the study runner or sqlite3 to recover "
+            "it");
       // Closed cleanly: everything is in the main file, and immutable=1 keeps SQLite from
       // creating a -wal and -shm beside it.
       if (!has_wal) query += "&immutable=1";
@@ -224,9 +225,8 @@ class Reader {
   }
   // A value of a documented set: its index, an error naming the set otherwise.
   template <class Parse, class Names>
-  std::optional<int> named(const std::optional<std::string>& value, Parse parse,
-                           const Names& names, const char* what, const std::string& where,
-                           const std::string& column) {
+  std::optional<int> named(const std::optional<std::string>& value, Parse parse, const Names& names,
+                           const char* what, const std::string& where, const std::string& column) {
     if (!value) return std::nullopt;
     const std::optional<int> index = parse(*value);
     if (!index) {
@@ -258,7 +258,8 @@ class Reader {
     Stmt s = prepare(
         "SELECT id, external_id, seed, created_at, completed_at FROM participants ORDER BY id");
     while (step(s.get())) {
-      const std::string where0 = "participants (row " + std::to_string(data.participants.size() + 1) + ")";
+      const std::string where0 =
+          "participants (row " + std::to_string(data.participants.size() + 1) + ")";
       Participant p;
       p.id = requiredText(s.get(), 0, where0, "id");
       const std::string where = "participants (id=" + quote(p.id) + ")";
@@ -332,7 +333,8 @@ class Reader {
       if (t.kind == TrialKind::kRanking && !t.intent)
         fail(where + ", column intent: NULL, a ranking trial needs its intent");
       t.utterance = trialUtterance(t.stimulus_ids, data.stimuli);
-      trial_index_.emplace(pid + '\x1f' + std::to_string(t.idx), static_cast<int>(data.trials.size()));
+      trial_index_.emplace(pid + '\x1f' + std::to_string(t.idx),
+                           static_cast<int>(data.trials.size()));
       data.trials.push_back(std::move(t));
     }
   }
@@ -396,8 +398,9 @@ class Reader {
           break;
         case TrialKind::kAttention:
           if (!r.attention_passed && !trial.correct_dimension)
-            fail(where + ": an attention check without attention_passed or the trial's "
-                         "correct_dimension cannot be judged");
+            fail(where +
+                 ": an attention check without attention_passed or the trial's "
+                 "correct_dimension cannot be judged");
           break;
         case TrialKind::kPractice:
           break;
@@ -435,8 +438,8 @@ class Reader {
         const std::string where =
             "simulation_ranking (intent=" + quote(intent) + ", role=" + quote(role) + ")";
         RankingExpectation e;
-        e.intent = *named(std::optional(intent), intentIndex, kIntentNames, "intent", where,
-                          "intent");
+        e.intent =
+            *named(std::optional(intent), intentIndex, kIntentNames, "intent", where, "intent");
         e.role = *named(std::optional(role), roleIndex, kRoleNames, "role", where, "role");
         e.worth = real(s.get(), 2, where, "worth");
         e.mean_rank = real(s.get(), 3, where, "expected_mean_rank");
@@ -444,7 +447,8 @@ class Reader {
         data.ranking_expectations.push_back(e);
       }
     }
-    if (const auto have = columns("simulation_info"); have.contains("key") && have.contains("value")) {
+    if (const auto have = columns("simulation_info");
+        have.contains("key") && have.contains("value")) {
       Stmt s = prepare("SELECT key, value FROM simulation_info ORDER BY key");
       while (step(s.get()))
         data.simulation_info[requiredText(s.get(), 0, "simulation_info", "key")] =

@@ -43,7 +43,6 @@ inline double paperRate(std::string_view dimension) {
 inline constexpr int kPaperRankingParticipants = 54;
 inline constexpr std::array<std::string_view, kIntentCount> kPaperRankingFindings = {
     "the coherent performance preferred over neutral and inconsistent",
-    "similar to abrupt: the coherent performance preferred",
-    "more ambiguous"};
+    "similar to abrupt: the coherent performance preferred", "more ambiguous"};
 
 }  // namespace gesturelab::analysis

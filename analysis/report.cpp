@@ -43,7 +43,8 @@ void writeReport(const std::string& dir, const std::vector<ReportFile>& files) {
   try {
     if (fs::exists(st)) {
       if (!fs::is_directory(st)) throw AnalysisError(dir, "exists and is not a directory");
-      for (const ReportFile& f : files) base::writeFileAtomic((fs::path(dir) / f.name).string(), f.content);
+      for (const ReportFile& f : files)
+        base::writeFileAtomic((fs::path(dir) / f.name).string(), f.content);
       return;
     }
     const fs::path target = fs::path(dir).lexically_normal();
@@ -76,7 +77,8 @@ void writeReport(const std::string& dir, const std::vector<ReportFile>& files) {
 namespace {
 // A terminal's column widths count bytes: the reports' en dash becomes '-'.
 std::string ascii(std::string s) {
-  for (std::size_t at; (at = s.find("–")) != std::string::npos;) s.replace(at, std::strlen("–"), "-");
+  for (std::size_t at; (at = s.find("–")) != std::string::npos;)
+    s.replace(at, std::strlen("–"), "-");
   return s;
 }
 }  // namespace
@@ -99,15 +101,14 @@ std::string recognitionTable(const StudyData& data, const Analysis& a) {
     std::string expected;
     for (const Expectation& e : data.expectations)
       if (e.dimension == r.dimension) expected = text::percent(e.rate);
-    std::snprintf(buf, sizeof buf, "  %-9s %6lld %7lld %7s  %-17s %9s %9s %7s%s%8s\n",
-                  r.dimension.c_str(), static_cast<long long>(r.n),
-                  static_cast<long long>(r.dimension_correct),
-                  ascii(text::percent(r.dimension_rate)).c_str(),
-                  ascii(text::percentInterval(r.wilson.low, r.wilson.high)).c_str(),
-                  ascii(text::pValue(r.p_binomial)).c_str(),
-                  ascii(text::percent(r.direction_rate)).c_str(),
-                  paper.c_str(), simulated ? " " : "",
-                  simulated ? (expected.empty() ? "-" : expected.c_str()) : "");
+    std::snprintf(
+        buf, sizeof buf, "  %-9s %6lld %7lld %7s  %-17s %9s %9s %7s%s%8s\n", r.dimension.c_str(),
+        static_cast<long long>(r.n), static_cast<long long>(r.dimension_correct),
+        ascii(text::percent(r.dimension_rate)).c_str(),
+        ascii(text::percentInterval(r.wilson.low, r.wilson.high)).c_str(),
+        ascii(text::pValue(r.p_binomial)).c_str(), ascii(text::percent(r.direction_rate)).c_str(),
+        paper.c_str(), simulated ? " " : "",
+        simulated ? (expected.empty() ? "-" : expected.c_str()) : "");
     o += buf;
   }
   return o;

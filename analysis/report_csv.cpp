@@ -173,11 +173,31 @@ std::string rankingPosthocCsv(const Analysis& a) {
 }
 
 std::string responsesLongCsv(const StudyData& data, const Analysis& a) {
-  Csv csv({"participant_id", "external_id", "completed", "included", "trial_idx", "kind",
-           "utterance", "stimulus_ids", "correct_dimension", "correct_direction", "intent",
-           "dimension", "direction", "dimension_correct", "direction_correct", "both_correct",
-           "ranking", "rank_neutral", "rank_strong", "rank_slight", "rank_inconsistent", "rt_ms",
-           "plays", "attention_passed", "answered_at"});
+  Csv csv({"participant_id",
+           "external_id",
+           "completed",
+           "included",
+           "trial_idx",
+           "kind",
+           "utterance",
+           "stimulus_ids",
+           "correct_dimension",
+           "correct_direction",
+           "intent",
+           "dimension",
+           "direction",
+           "dimension_correct",
+           "direction_correct",
+           "both_correct",
+           "ranking",
+           "rank_neutral",
+           "rank_strong",
+           "rank_slight",
+           "rank_inconsistent",
+           "rt_ms",
+           "plays",
+           "attention_passed",
+           "answered_at"});
   for (const Response& r : data.responses) {
     const Trial& t = data.trials[r.trial];
     const Participant& p = data.participants[t.participant];

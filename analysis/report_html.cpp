@@ -29,10 +29,11 @@ std::string num(double v) { return fixed(v, 1); }
 class Svg {
  public:
   Svg(const std::string& name, const std::string& title, double w, double h) {
-    o_ = "<svg class=\"chart\" data-chart=\"" + name + "\" xmlns=\"http://www.w3.org/2000/svg\" "
-         "viewBox=\"0 0 " + num(w) + " " + num(h) + "\" width=\"" + num(w) + "\" height=\"" +
-         num(h) + "\" role=\"img\" aria-label=\"" + html(title) + "\"><title>" + html(title) +
-         "</title>";
+    o_ = "<svg class=\"chart\" data-chart=\"" + name +
+         "\" xmlns=\"http://www.w3.org/2000/svg\" "
+         "viewBox=\"0 0 " +
+         num(w) + " " + num(h) + "\" width=\"" + num(w) + "\" height=\"" + num(h) +
+         "\" role=\"img\" aria-label=\"" + html(title) + "\"><title>" + html(title) + "</title>";
   }
   void rect(double x, double y, double w, double h, const std::string& fill,
             const std::string& tip = "") {
@@ -41,16 +42,16 @@ class Svg {
     if (!tip.empty()) o_ += "<title>" + html(tip) + "</title>";
     o_ += "</rect>";
   }
-  void line(double x1, double y1, double x2, double y2, const std::string& stroke,
-            double width = 1, const std::string& dash = "") {
+  void line(double x1, double y1, double x2, double y2, const std::string& stroke, double width = 1,
+            const std::string& dash = "") {
     o_ += "<line x1=\"" + num(x1) + "\" y1=\"" + num(y1) + "\" x2=\"" + num(x2) + "\" y2=\"" +
           num(y2) + "\" stroke=\"" + stroke + "\" stroke-width=\"" + num(width) + "\"" +
           (dash.empty() ? "" : " stroke-dasharray=\"" + dash + "\"") + "/>";
   }
   void text(double x, double y, const std::string& s, const std::string& anchor = "middle",
             const std::string& extra = "") {
-    o_ += "<text x=\"" + num(x) + "\" y=\"" + num(y) + "\" text-anchor=\"" + anchor + "\"" +
-          extra + ">" + html(s) + "</text>";
+    o_ += "<text x=\"" + num(x) + "\" y=\"" + num(y) + "\" text-anchor=\"" + anchor + "\"" + extra +
+          ">" + html(s) + "</text>";
   }
   void diamond(double x, double y, double r, const std::string& fill, const std::string& tip) {
     o_ += "<path d=\"M" + num(x) + " " + num(y - r) + "L" + num(x + r) + " " + num(y) + "L" +
@@ -325,8 +326,11 @@ std::string htmlReport(const StudyData& data, const Analysis& a) {
   const std::string ranks = roleChart(
       "mean-ranks", "Mean rank per role (1 = most appropriate)", a, 4.0, "mean rank",
       [](const RankingRow& r) { return r.mean_rank; },
-      [](const RankingRow&) { return std::nan(""); }, [](const RankingRow&) { return std::nan(""); },
-      [&](const RankingRow& r) { return expected ? expectedRanking(data, r, false) : std::nan(""); });
+      [](const RankingRow&) { return std::nan(""); },
+      [](const RankingRow&) { return std::nan(""); },
+      [&](const RankingRow& r) {
+        return expected ? expectedRanking(data, r, false) : std::nan("");
+      });
   double top = 0.5;
   for (const RankingRow& r : a.ranking)
     for (double v : {r.worth, r.boot_worth.high})
@@ -336,7 +340,9 @@ std::string htmlReport(const StudyData& data, const Analysis& a) {
       "worth", [](const RankingRow& r) { return r.worth; },
       [](const RankingRow& r) { return r.boot_worth.low; },
       [](const RankingRow& r) { return r.boot_worth.high; },
-      [&](const RankingRow& r) { return expected ? expectedRanking(data, r, true) : std::nan(""); });
+      [&](const RankingRow& r) {
+        return expected ? expectedRanking(data, r, true) : std::nan("");
+      });
   insertAfter("<h2>Combined test: rankings</h2>", ranks + "\n" + worths);
   const std::string title =
       "GestureLab analysis of " + std::filesystem::path(data.path).filename().string();

@@ -49,9 +49,8 @@ std::string markdownReport(const StudyData& data, const Analysis& a) {
        std::to_string(a.practice_responses) + " practice responses left out, " +
        std::to_string(a.excluded_responses) + " responses of excluded participants left out.\n\n";
   o += "Options: incomplete participants " +
-       std::string(a.options.include_incomplete ? "kept" : "left out") +
-       "; at most " + std::to_string(a.options.max_failed_checks) +
-       " failed attention checks" +
+       std::string(a.options.include_incomplete ? "kept" : "left out") + "; at most " +
+       std::to_string(a.options.max_failed_checks) + " failed attention checks" +
        (a.attention_recorded ? "" : " (the study recorded no attention checks)") + "; " +
        (a.options.bootstrap_resamples > 0
             ? std::to_string(a.options.bootstrap_resamples) +
@@ -101,11 +100,11 @@ std::string markdownReport(const StudyData& data, const Analysis& a) {
     }
     o += "\n";
   }
-  o += "\nThe paper (§6): " + std::to_string(kPaperSingleParameterParticipants) +
-       " participants; ";
+  o += "\nThe paper (§6): " + std::to_string(kPaperSingleParameterParticipants) + " participants; ";
   for (int d = 0; d < kDimensionCount; ++d)
     o += std::string(kDimensionTitles[d]) + " " + paperText(std::string(kDimensionNames[d])) +
-         " (" + std::string(kPaperDimensionRemarks[d]) + ")" + (d + 1 < kDimensionCount ? "; " : ".");
+         " (" + std::string(kPaperDimensionRemarks[d]) + ")" +
+         (d + 1 < kDimensionCount ? "; " : ".");
   o += "\n\n";
   o += "Agreement over the confusion matrix: Cohen's kappa " + fixed(a.kappa, 3) +
        "; chi-square test of independence " + fixed(a.chi_square.statistic, 2) + " (df " +
@@ -181,11 +180,12 @@ std::string markdownReport(const StudyData& data, const Analysis& a) {
       o += "\n";
     }
     o += "\nFriedman chi2 = " + fixed(t.friedman.statistic, 3) + " (df " +
-         std::to_string(t.friedman.df) + "), p = " + pValue(t.friedman.p) + "; Kendall's W = " +
-         fixed(t.friedman.kendall_w, 3) + "; Page's L = " + fixed(t.page.l, 1) + ", p = " +
-         pValue(t.page.p) + (t.m > 0 ? std::string(" (") + toString(t.page.method) + ")" : "") +
-         ". The paper (§6, " + std::to_string(kPaperRankingParticipants) + " participants): " +
-         std::string(kPaperRankingFindings[i]) + ".\n\n";
+         std::to_string(t.friedman.df) + "), p = " + pValue(t.friedman.p) +
+         "; Kendall's W = " + fixed(t.friedman.kendall_w, 3) +
+         "; Page's L = " + fixed(t.page.l, 1) + ", p = " + pValue(t.page.p) +
+         (t.m > 0 ? std::string(" (") + toString(t.page.method) + ")" : "") + ". The paper (§6, " +
+         std::to_string(kPaperRankingParticipants) +
+         " participants): " + std::string(kPaperRankingFindings[i]) + ".\n\n";
     o += "| pair | n (non-zero) | W+ | W− | p | p (Holm) |\n| --- | ---: | ---: | ---: | ---: | "
          "---: |\n";
     for (const PostHocRow& r : a.posthoc) {

@@ -113,7 +113,8 @@ Analysis analyze(const StudyData& data, const AnalysisOptions& options) {
     std::vector<std::string> reasons;
     if (!p.completed && !options.include_incomplete) reasons.push_back("incomplete");
     if (a.attention_recorded && p.attention_failed > options.max_failed_checks)
-      reasons.push_back(std::to_string(p.attention_failed) + " attention checks failed (more than " +
+      reasons.push_back(std::to_string(p.attention_failed) +
+                        " attention checks failed (more than " +
                         std::to_string(options.max_failed_checks) + ")");
     for (const std::string& r : reasons) p.exclusion += (p.exclusion.empty() ? "" : "; ") + r;
     p.included = reasons.empty();
@@ -238,9 +239,9 @@ Analysis analyze(const StudyData& data, const AnalysisOptions& options) {
     std::vector<std::vector<double>> sample;
     for (std::size_t i = 0; i < np; ++i)
       if (has_fc[i]) sample.push_back(aggregates[i]);
-    const BootstrapSamples s = bootstrapParticipants(
-        std::span<const std::vector<double>>(sample), std::vector<double>(kAggregateSize, 0.0),
-        recognitionRates, boot);
+    const BootstrapSamples s =
+        bootstrapParticipants(std::span<const std::vector<double>>(sample),
+                              std::vector<double>(kAggregateSize, 0.0), recognitionRates, boot);
     for (int d = 0; d <= kDimensionCount; ++d) {
       a.recognition[d].boot_dimension_rate = percentileInterval(s.values[2 * d]);
       a.recognition[d].boot_direction_rate = percentileInterval(s.values[2 * d + 1]);
@@ -297,8 +298,8 @@ Analysis analyze(const StudyData& data, const AnalysisOptions& options) {
       test.friedman = friedman(b);
       test.page = pageTrend(b, kPagePredictedRanks);
     } else {
-      test.friedman = FriedmanResult{0, kRoleCount, std::vector<double>(kRoleCount, kNaN), kNaN,
-                                     kRoleCount - 1, kNaN, kNaN};
+      test.friedman = FriedmanResult{
+          0, kRoleCount, std::vector<double>(kRoleCount, kNaN), kNaN, kRoleCount - 1, kNaN, kNaN};
       test.page = PageResult{0, kRoleCount, kNaN, kNaN, PMethod::kExact};
     }
     a.ranking_tests.push_back(test);

@@ -39,7 +39,7 @@ inline constexpr std::array<int, kRoleCount> kPagePredictedRanks = {2, 4, 3, 1};
 
 struct AnalysisOptions {
   bool include_incomplete = false;
-  int max_failed_checks = kDefaultMaxFailedChecks;  // >= 0
+  int max_failed_checks = kDefaultMaxFailedChecks;               // >= 0
   std::size_t bootstrap_resamples = kDefaultBootstrapResamples;  // 0: no bootstrap
   std::uint64_t seed = kDefaultBootstrapSeed;
 };
@@ -48,7 +48,7 @@ struct ParticipantSummary {
   std::string id;
   bool completed = false;
   bool included = false;
-  std::string exclusion;  // why not included; empty when included
+  std::string exclusion;                           // why not included; empty when included
   int attention_checks = 0, attention_failed = 0;  // answered checks, failed ones
   std::int64_t forced_choice = 0, dimension_correct = 0, both_correct = 0;
   double dimension_rate = 0, direction_rate = 0;  // NaN without responses / correct ones
@@ -58,12 +58,12 @@ struct ParticipantSummary {
 // One row of recognition.csv (a dimension, or "all").
 struct RecognitionRow {
   std::string dimension;
-  std::int64_t n = 0;                  // forced-choice responses whose trial changed it
-  std::int64_t dimension_correct = 0;  // ... that named the dimension
-  std::int64_t both_correct = 0;       // ... that named the dimension and the direction
-  double dimension_rate = 0;           // dimension_correct / n
-  double direction_rate = 0;           // both_correct / dimension_correct
-  double both_rate = 0;                // both_correct / n
+  std::int64_t n = 0;                    // forced-choice responses whose trial changed it
+  std::int64_t dimension_correct = 0;    // ... that named the dimension
+  std::int64_t both_correct = 0;         // ... that named the dimension and the direction
+  double dimension_rate = 0;             // dimension_correct / n
+  double direction_rate = 0;             // both_correct / dimension_correct
+  double both_rate = 0;                  // both_correct / n
   Interval wilson{}, clopper_pearson{};  // of dimension_rate, 95% two-sided
   double p_binomial = 0;                 // one-sided, dimension_rate > 1/6
   double p_binomial_both = 0;            // one-sided, both_rate > 1/12
@@ -85,12 +85,12 @@ struct SplitRow {
 
 struct RankingRow {
   int intent = 0, role = 0;
-  std::int64_t n = 0;        // rankings of the intent
-  double mean_rank = 0;      // 1 = most appropriate
-  double first_share = 0;    // share of the rankings that put the role first
+  std::int64_t n = 0;      // rankings of the intent
+  double mean_rank = 0;    // 1 = most appropriate
+  double first_share = 0;  // share of the rankings that put the role first
   std::array<std::int64_t, kRoleCount> rank_counts{};  // how often at rank 1, 2, 3, 4
-  double worth = 0;          // Plackett-Luce worth (the intent's four sum to 1)
-  Interval boot_worth{};     // participant bootstrap percentile interval
+  double worth = 0;       // Plackett-Luce worth (the intent's four sum to 1)
+  Interval boot_worth{};  // participant bootstrap percentile interval
 };
 
 struct RankingTestRow {
@@ -124,9 +124,9 @@ struct Analysis {
   ChiSquareResult chi_square{};
   std::vector<SplitRow> by_utterance, by_direction;
 
-  std::vector<RankingRow> ranking;          // intent-major, roles in kRoleNames order
+  std::vector<RankingRow> ranking;            // intent-major, roles in kRoleNames order
   std::vector<RankingTestRow> ranking_tests;  // one per intent
-  std::vector<PostHocRow> posthoc;          // six pairs per intent
+  std::vector<PostHocRow> posthoc;            // six pairs per intent
 };
 
 // Throws AnalysisError("--max-failed-checks", ...) for a negative max_failed_checks.

@@ -43,8 +43,8 @@ int AnalyzeCommand::run(std::ostream& os) const {
   const analysis::Analysis a = analysis::analyze(data, options);
   const std::vector<analysis::ReportFile> files = analysis::renderReport(data, a);
   analysis::writeReport(out, files);
-  os << analysis::recognitionTable(data, a) << "\nreport: " << out << "/report.html ("
-     << out << "/report.md and " << files.size() - 2 << " CSV files)\n";
+  os << analysis::recognitionTable(data, a) << "\nreport: " << out << "/report.html (" << out
+     << "/report.md and " << files.size() - 2 << " CSV files)\n";
   return 0;
 }
 

@@ -30,9 +30,9 @@ CLI::App* StudyCommand::add(CLI::App& app) {
       ->required()
       ->type_name("FILE");
   simulate_
-      ->add_option("--participants", participants,
-                   "how many participants (1.." +
-                       std::to_string(study::kMaxSimulatedParticipants) + ")")
+      ->add_option(
+          "--participants", participants,
+          "how many participants (1.." + std::to_string(study::kMaxSimulatedParticipants) + ")")
       ->required()
       ->check(CLI::Range(1, study::kMaxSimulatedParticipants));
   simulate_->add_option("--seed", seed, "seed of the simulation")->capture_default_str();

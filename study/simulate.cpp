@@ -162,7 +162,8 @@ Planned pairTrial(const std::string& kind, std::string_view utterance, int dim,
   p.dimension = dim;
   const std::string neutral = str(utterance) + "-neutral";
   const std::string modified = str(utterance) + "-" + str(kDimensions[dim]) + "-" + str(direction);
-  p.row.stimulus_ids = neutral_first ? std::vector{neutral, modified} : std::vector{modified, neutral};
+  p.row.stimulus_ids =
+      neutral_first ? std::vector{neutral, modified} : std::vector{modified, neutral};
   p.row.correct_dimension = str(kDimensions[dim]);
   p.row.correct_direction = neutral_first ? str(direction) : opposite(direction);
   return p;
@@ -226,8 +227,8 @@ std::vector<Planned> planParticipant(Rng& rng) {
     p.roles = {0, 1, 2, 3};
     rng.shuffle(p.roles);
     for (int r : p.roles)
-      p.row.stimulus_ids.push_back(
-          r == 0 ? str(u) + "-neutral" : str(u) + "-" + str(kIntents[i]) + "-" + str(kRoles[r]));
+      p.row.stimulus_ids.push_back(r == 0 ? str(u) + "-neutral"
+                                          : str(u) + "-" + str(kIntents[i]) + "-" + str(kRoles[r]));
     plan.push_back(std::move(p));
   }
   for (std::size_t i = 0; i < plan.size(); ++i) plan[i].row.idx = static_cast<std::int64_t>(i);
@@ -294,12 +295,24 @@ void addStimuli(Store& store) {
     store.addStimulus({str(u) + "-neutral", "clip", str(u), "neutral", {}, {}, {}, {}});
     for (std::string_view d : kDimensions)
       for (std::string_view dir : {"increase", "decrease"})
-        store.addStimulus({str(u) + "-" + str(d) + "-" + str(dir), "clip", str(u), "modified",
-                           str(d), str(dir), {}, {}});
+        store.addStimulus({str(u) + "-" + str(d) + "-" + str(dir),
+                           "clip",
+                           str(u),
+                           "modified",
+                           str(d),
+                           str(dir),
+                           {},
+                           {}});
     for (std::string_view i : kIntents)
       for (std::size_t r = 1; r < kRoles.size(); ++r)
-        store.addStimulus({str(u) + "-" + str(i) + "-" + str(kRoles[r]), "clip", str(u),
-                           str(kRoles[r]), {}, {}, str(i), {}});
+        store.addStimulus({str(u) + "-" + str(i) + "-" + str(kRoles[r]),
+                           "clip",
+                           str(u),
+                           str(kRoles[r]),
+                           {},
+                           {},
+                           str(i),
+                           {}});
   }
 }
 
@@ -352,8 +365,7 @@ std::vector<RankingExpectationRow> expectedRanking(const Observer& o) {
 
 SimulationSummary simulate(const std::string& db_path, const SimulationOptions& options) {
   if (options.participants < 1 || options.participants > kMaxSimulatedParticipants)
-    throw StudyError("--participants", std::to_string(options.participants) +
-                                           " is outside 1.." +
+    throw StudyError("--participants", std::to_string(options.participants) + " is outside 1.." +
                                            std::to_string(kMaxSimulatedParticipants));
   const Observer& observer = observerNamed(options.observer);
   SimulationSummary summary;
@@ -378,8 +390,8 @@ SimulationSummary simulate(const std::string& db_path, const SimulationOptions& 
         char external[24];
         std::snprintf(external, sizeof external, "%016llx",
                       static_cast<unsigned long long>(rng.next()));
-        ParticipantRow participant{id, std::string(external), static_cast<std::int64_t>(seed),
-                                   timestamp(start_ms), {}};
+        ParticipantRow participant{
+            id, std::string(external), static_cast<std::int64_t>(seed), timestamp(start_ms), {}};
         std::vector<Planned> plan = planParticipant(rng);
         // An incomplete participant answers the first `answered` trials only (at least one).
         std::size_t answered = plan.size();

@@ -110,8 +110,8 @@ struct Store::Impl {
     if (sqlite3_exec(db.get(), sql, nullptr, nullptr, &err) != SQLITE_OK) {
       const std::string msg = err != nullptr ? err : sqlite3_errmsg(db.get());
       sqlite3_free(err);
-      throw StudyError(path, std::string("cannot run '") + std::string(sql).substr(0, 40) +
-                                 "...': " + msg);
+      throw StudyError(
+          path, std::string("cannot run '") + std::string(sql).substr(0, 40) + "...': " + msg);
     }
   }
 
@@ -240,8 +240,8 @@ Store Store::open(const std::string& path) {
   if (rc != SQLITE_OK) impl->fail("cannot open");
   const int version = impl->userVersion();
   if (version != kSchemaVersion)
-    throw StudyError(path, "schema version " + std::to_string(version) + ", this gesturelab writes " +
-                               std::to_string(kSchemaVersion));
+    throw StudyError(path, "schema version " + std::to_string(version) +
+                               ", this gesturelab writes " + std::to_string(kSchemaVersion));
   impl->configure();
   impl->prepareAll();
   return Store(std::move(impl));
@@ -368,13 +368,13 @@ void createComplete(const std::string& path, const std::function<void(Store&)>& 
     throw StudyError(path, "exists already; refusing to overwrite a study database");
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  if (!fs::is_directory(dir)) throw StudyError(path, "directory '" + dir.string() + "' does not exist");
+  if (!fs::is_directory(dir))
+    throw StudyError(path, "directory '" + dir.string() + "' does not exist");
   // A hidden temporary beside the target (same file system, so the rename is atomic).
   std::string temp;
   for (int attempt = 0; attempt < 100 && temp.empty(); ++attempt) {
-    const fs::path candidate =
-        dir / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-               std::to_string(attempt));
+    const fs::path candidate = dir / ("." + target.filename().string() + ".tmp-" +
+                                      std::to_string(::getpid()) + "-" + std::to_string(attempt));
     if (!fs::exists(candidate, ec)) temp = candidate.string();
   }
   if (temp.empty()) throw StudyError(path, "cannot find a free temporary name");
