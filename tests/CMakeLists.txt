@@ -65,6 +65,20 @@ target_link_libraries(analysis_tests PRIVATE gesturelab::analysis_stats GTest::g
 gesturelab_test_data(analysis_tests)
 gtest_discover_tests(analysis_tests PROPERTIES LABELS analysis DISCOVERY_TIMEOUT 60)
 
+# The analysis from the database to the report (reference values from make_reference.py, the
+# read-only reader's errors, the report files) and the study database writer and simulation.
+find_package(OpenSSL REQUIRED)
+find_package(SQLite3 REQUIRED)
+add_executable(analysis_report_tests
+  analysis/reference_test.cpp
+)
+target_link_libraries(analysis_report_tests PRIVATE gesturelab::analysis gesturelab::study
+                      gesturelab::base SQLite::SQLite3 OpenSSL::Crypto GTest::gtest_main
+                      gesturelab::options)
+target_include_directories(analysis_report_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+gesturelab_test_data(analysis_report_tests)
+gtest_discover_tests(analysis_report_tests PROPERTIES LABELS analysis DISCOVERY_TIMEOUT 60)
+
 # Command-line behaviour, exercised through the real executable.
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:gesturelab>
          ${PROJECT_SOURCE_DIR})
