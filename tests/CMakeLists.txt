@@ -71,6 +71,9 @@ find_package(OpenSSL REQUIRED)
 find_package(SQLite3 REQUIRED)
 add_executable(analysis_report_tests
   analysis/reference_test.cpp
+  analysis/database_test.cpp
+  analysis/store_test.cpp
+  analysis/report_test.cpp
 )
 target_link_libraries(analysis_report_tests PRIVATE gesturelab::analysis gesturelab::study
                       gesturelab::base SQLite::SQLite3 OpenSSL::Crypto GTest::gtest_main
@@ -86,6 +89,10 @@ set_tests_properties(cli PROPERTIES LABELS cli)
 add_test(NAME render_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_cli_test.sh
          $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
 set_tests_properties(render_cli PROPERTIES LABELS "cli;render")
+# `gesturelab study simulate` and `gesturelab analyze` through the executable.
+add_test(NAME analyze_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze_cli_test.sh
+         $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
+set_tests_properties(analyze_cli PROPERTIES LABELS "cli;analysis")
 # `cmake --install` of this build tree, moved elsewhere, finds its data relative to itself; and
 # `cpack -G DEB` makes a package with the installed layout under /usr.
 add_test(NAME install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/install_test.sh
@@ -100,6 +107,11 @@ set_tests_properties(bvh_three PROPERTIES LABELS outside)
 add_test(NAME mp4_chromium COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/outside/mp4_chromium_test.sh
          $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
 set_tests_properties(mp4_chromium PROPERTIES LABELS outside TIMEOUT 120)
+
+# Chromium opens a simulated study's HTML report: no console errors, self-contained, every chart.
+add_test(NAME report_chromium COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/outside/report_chromium_test.sh
+         $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
+set_tests_properties(report_chromium PROPERTIES LABELS outside TIMEOUT 120)
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
