@@ -5,9 +5,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <type_traits>
 #include <unordered_map>
 
 #include "analysis/error.h"
@@ -83,6 +85,26 @@ std::string fileUri(const std::string& path, const std::string& query) {
 
 std::string quote(const std::string& s) { return "'" + s + "'"; }
 
+// Names a row in error messages ("trials (participant_id='p1', idx=3)"), built only when a
+// message needs it: building it for each of 100,000 rows cost a third of the reading time.
+class Where {
+ public:
+  Where(std::string fixed) : fixed_(std::move(fixed)) {}  // NOLINT: implicit on purpose
+  Where(const char* fixed) : fixed_(fixed) {}             // NOLINT
+  template <class Make>
+  requires std::is_invocable_r_v<std::string, Make> Where(const Make& make)
+      : make_(make) {}  // NOLINT
+  std::string str() const { return make_ ? make_() : fixed_; }
+
+ private:
+  std::string fixed_;
+  std::function<std::string()> make_;
+};
+std::string operator+(const Where& w, const char* s) { return w.str() + s; }
+
+// How much of the database file SQLite maps into memory for reading (bytes).
+constexpr std::int64_t kReadMmapBytes = std::int64_t{1} << 30;
+
 class Reader {
  public:
   explicit Reader(std::string path) : path_(std::move(path)) {}
@@ -124,6 +146,9 @@ class Reader {
     if (rc != SQLITE_OK) fail(std::string("cannot open read-only: ") + sqlite3_errstr(rc));
     sqlite3_extended_result_codes(db_.get(), 1);
     sqlite3_busy_timeout(db_.get(), 5000);
+    // Reads through a memory map instead of a pread per page (kReadMmapBytes of the file).
+    sqlite3_exec(db_.get(), ("PRAGMA mmap_size=" + std::to_string(kReadMmapBytes)).c_str(), nullptr,
+                 nullptr, nullptr);
   }
 
   Stmt prepare(const std::string& sql) {
@@ -193,8 +218,7 @@ class Reader {
 
  private:
   // Column accessors: `where` names the row ("trials (participant_id='p1', idx=3)").
-  std::optional<std::string> text(sqlite3_stmt* s, int i, const std::string& where,
-                                  const std::string& column) {
+  std::optional<std::string> text(sqlite3_stmt* s, int i, const Where& where, const char* column) {
     const int type = sqlite3_column_type(s, i);
     if (type == SQLITE_NULL) return std::nullopt;
     if (type == SQLITE_BLOB) fail(where + ", column " + column + ": a BLOB, expected text");
@@ -202,14 +226,13 @@ class Reader {
     return std::string(reinterpret_cast<const char*>(t),
                        static_cast<std::size_t>(sqlite3_column_bytes(s, i)));
   }
-  std::string requiredText(sqlite3_stmt* s, int i, const std::string& where,
-                           const std::string& column) {
+  std::string requiredText(sqlite3_stmt* s, int i, const Where& where, const char* column) {
     std::optional<std::string> t = text(s, i, where, column);
     if (!t) fail(where + ", column " + column + ": NULL, expected a value");
     return *t;
   }
-  std::optional<std::int64_t> integer(sqlite3_stmt* s, int i, const std::string& where,
-                                      const std::string& column) {
+  std::optional<std::int64_t> integer(sqlite3_stmt* s, int i, const Where& where,
+                                      const char* column) {
     const int type = sqlite3_column_type(s, i);
     if (type == SQLITE_NULL) return std::nullopt;
     if (type != SQLITE_INTEGER)
@@ -217,7 +240,7 @@ class Reader {
            "' is not an integer");
     return sqlite3_column_int64(s, i);
   }
-  double real(sqlite3_stmt* s, int i, const std::string& where, const std::string& column) {
+  double real(sqlite3_stmt* s, int i, const Where& where, const char* column) {
     const int type = sqlite3_column_type(s, i);
     if (type != SQLITE_INTEGER && type != SQLITE_FLOAT)
       fail(where + ", column " + column + ": expected a number");
@@ -226,7 +249,7 @@ class Reader {
   // A value of a documented set: its index, an error naming the set otherwise.
   template <class Parse, class Names>
   std::optional<int> named(const std::optional<std::string>& value, Parse parse, const Names& names,
-                           const char* what, const std::string& where, const std::string& column) {
+                           const char* what, const Where& where, const char* column) {
     if (!value) return std::nullopt;
     const std::optional<int> index = parse(*value);
     if (!index) {
@@ -237,8 +260,8 @@ class Reader {
     }
     return index;
   }
-  std::vector<std::string> stringArray(const std::string& json, const std::string& where,
-                                       const std::string& column) {
+  std::vector<std::string> stringArray(const std::string& json, const Where& where,
+                                       const char* column) {
     nlohmann::json j;
     try {
       j = nlohmann::json::parse(json);
@@ -303,12 +326,14 @@ class Reader {
         "SELECT participant_id, idx, kind, stimulus_ids, correct_dimension, correct_direction, "
         "intent FROM trials ORDER BY participant_id, idx");
     while (step(s.get())) {
-      const std::string row = "trials (row " + std::to_string(data.trials.size() + 1) + ")";
+      const std::size_t row_number = data.trials.size() + 1;
+      const Where row([&] { return "trials (row " + std::to_string(row_number) + ")"; });
       const std::string pid = requiredText(s.get(), 0, row, "participant_id");
       const std::optional<std::int64_t> idx = integer(s.get(), 1, row, "idx");
       if (!idx) fail(row + ", column idx: NULL, expected a value");
-      const std::string where =
-          "trials (participant_id=" + quote(pid) + ", idx=" + std::to_string(*idx) + ")";
+      const Where where([&] {
+        return "trials (participant_id=" + quote(pid) + ", idx=" + std::to_string(*idx) + ")";
+      });
       Trial t;
       t.idx = *idx;
       const auto p = participant_index_.find(pid);
@@ -320,8 +345,18 @@ class Reader {
         fail(where + ", column kind: unknown kind '" + kind +
              "' (expected practice, forced_choice, ranking or attention)");
       t.kind = *k;
-      t.stimulus_ids =
-          stringArray(requiredText(s.get(), 3, where, "stimulus_ids"), where, "stimulus_ids");
+      // Most trials repeat a stimulus list of another participant: each distinct JSON text is
+      // parsed (and its utterance found) once.
+      const std::string ids_json = requiredText(s.get(), 3, where, "stimulus_ids");
+      auto cached = parsed_ids_.find(ids_json);
+      if (cached == parsed_ids_.end()) {
+        std::vector<std::string> ids = stringArray(ids_json, where, "stimulus_ids");
+        std::string utterance = trialUtterance(ids, data.stimuli);
+        cached =
+            parsed_ids_.emplace(ids_json, std::pair(std::move(ids), std::move(utterance))).first;
+      }
+      t.stimulus_ids = cached->second.first;
+      t.utterance = cached->second.second;
       t.correct_dimension = named(text(s.get(), 4, where, "correct_dimension"), dimensionIndex,
                                   kDimensionNames, "dimension", where, "correct_dimension");
       t.correct_direction = named(text(s.get(), 5, where, "correct_direction"), directionIndex,
@@ -332,9 +367,7 @@ class Reader {
         fail(where + ": a forced-choice trial needs correct_dimension and correct_direction");
       if (t.kind == TrialKind::kRanking && !t.intent)
         fail(where + ", column intent: NULL, a ranking trial needs its intent");
-      t.utterance = trialUtterance(t.stimulus_ids, data.stimuli);
-      trial_index_.emplace(pid + '\x1f' + std::to_string(t.idx),
-                           static_cast<int>(data.trials.size()));
+      trial_index_.emplace(TrialKey{t.participant, t.idx}, static_cast<int>(data.trials.size()));
       data.trials.push_back(std::move(t));
     }
   }
@@ -346,13 +379,18 @@ class Reader {
                      (data.has_attention_column ? "attention_passed" : "NULL") +
                      " FROM responses ORDER BY participant_id, trial_idx");
     while (step(s.get())) {
-      const std::string row = "responses (row " + std::to_string(data.responses.size() + 1) + ")";
+      const std::size_t row_number = data.responses.size() + 1;
+      const Where row([&] { return "responses (row " + std::to_string(row_number) + ")"; });
       const std::string pid = requiredText(s.get(), 0, row, "participant_id");
       const std::optional<std::int64_t> idx = integer(s.get(), 1, row, "trial_idx");
       if (!idx) fail(row + ", column trial_idx: NULL, expected a value");
-      const std::string where =
-          "responses (participant_id=" + quote(pid) + ", trial_idx=" + std::to_string(*idx) + ")";
-      const auto t = trial_index_.find(pid + '\x1f' + std::to_string(*idx));
+      const Where where([&] {
+        return "responses (participant_id=" + quote(pid) + ", trial_idx=" + std::to_string(*idx) +
+               ")";
+      });
+      const auto p = participant_index_.find(pid);
+      const auto t = p == participant_index_.end() ? trial_index_.end()
+                                                   : trial_index_.find(TrialKey{p->second, *idx});
       if (t == trial_index_.end()) fail(where + ": no such trial in the trials table");
       const Trial& trial = data.trials[t->second];
       Response r;
@@ -459,7 +497,20 @@ class Reader {
   std::string path_;
   Db db_;
   std::unordered_map<std::string, int> participant_index_;
-  std::unordered_map<std::string, int> trial_index_;
+  // (participant index, trial idx) -> index into StudyData::trials.
+  struct TrialKey {
+    int participant;
+    std::int64_t idx;
+    bool operator==(const TrialKey&) const = default;
+  };
+  struct TrialKeyHash {
+    std::size_t operator()(const TrialKey& k) const {
+      return std::hash<std::int64_t>()(k.idx * 1000003 + k.participant);
+    }
+  };
+  std::unordered_map<TrialKey, int, TrialKeyHash> trial_index_;
+  // stimulus_ids JSON text -> the ids and the trial's utterance.
+  std::unordered_map<std::string, std::pair<std::vector<std::string>, std::string>> parsed_ids_;
 };
 
 std::string idFallback(std::string id) {

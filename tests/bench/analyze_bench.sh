@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Whole-command benchmark of `gesturelab analyze` on 100,000 responses: a simulated study of
+# 3,450 participants (30 trials each: practice, 24 forced choice, 2 attention checks, 3
+# rankings; 5% stop early: 100,970 responses), analysed without the bootstrap (target < 2 s)
+# and with the default 1,000 participant resamples (target < 10 s). Prints the median of RUNS
+# runs (default 5) of each, wall time of the whole command (report files fsynced included).
+#   analyze_bench.sh GESTURELAB [RUNS]
+set -euo pipefail
+BIN="${1:?usage: analyze_bench.sh GESTURELAB [RUNS]}"
+RUNS="${2:-5}"
+T="$(mktemp -d)"
+trap 'rm -rf "$T"' EXIT
+"$BIN" study simulate --db "$T/study.sqlite" --participants 3450 --seed 1 >/dev/null
+responses=$(sqlite3 "$T/study.sqlite" "SELECT count(*) FROM responses")
+median() { sort -g | awk '{v[NR] = $1} END {print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2}'; }
+run() {  # run LABEL TARGET ARGS...: the median wall time of RUNS runs, against the target (s)
+  local label="$1" target="$2"
+  shift 2
+  for ((i = 0; i < RUNS; ++i)); do
+    rm -rf "$T/report"
+    local start end
+    start=$(date +%s.%N)
+    "$BIN" analyze --db "$T/study.sqlite" --out "$T/report" "$@" >/dev/null
+    end=$(date +%s.%N)
+    echo "$end - $start" | bc
+  done | median | awk -v l="$label" -v t="$target" -v n="$responses" \
+    '{printf "analyze %s on %d responses: median %.2f s (target < %s s) %s\n", l, n, $1, t, ($1 < t ? "ok" : "MISSED")}'
+}
+run "--bootstrap 0" 2 --bootstrap 0
+run "(1,000 bootstrap resamples)" 10
