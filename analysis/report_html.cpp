@@ -225,7 +225,7 @@ body { font: 15px/1.45 system-ui, -apple-system, "Segoe UI", sans-serif; color: 
        max-width: 1100px; margin: 2em auto; padding: 0 1em; }
 h1 { font-size: 1.6em; } h2 { margin-top: 2em; border-bottom: 1px solid #ccc; }
 table { border-collapse: collapse; margin: 0.8em 0; font-size: 13px; }
-th, td { border: 1px solid #ccc; padding: 3px 7px; text-align: right; }
+th, td { border: 1px solid #ccc; padding: 3px 7px; text-align: right; white-space: nowrap; }
 th:first-child, td:first-child { text-align: left; }
 th { background: #f0f3f8; }
 svg.chart { display: block; margin: 1em 0; font-size: 12px; max-width: 100%; height: auto; }
@@ -324,8 +324,8 @@ std::string htmlReport(const StudyData& data, const Analysis& a) {
   insertAfter("<h3>Confusion matrix", confusionChart(a));
   const bool expected = !data.ranking_expectations.empty();
   const std::string ranks = roleChart(
-      "mean-ranks", "Mean rank per role (1 = most appropriate)", a, 4.0, "mean rank",
-      [](const RankingRow& r) { return r.mean_rank; },
+      "mean-ranks", "Mean rank per role (1 = most appropriate)", a, 4.0,
+      "mean rank (1 = most appropriate)", [](const RankingRow& r) { return r.mean_rank; },
       [](const RankingRow&) { return std::nan(""); },
       [](const RankingRow&) { return std::nan(""); },
       [&](const RankingRow& r) {
@@ -334,7 +334,7 @@ std::string htmlReport(const StudyData& data, const Analysis& a) {
   double top = 0.5;
   for (const RankingRow& r : a.ranking)
     for (double v : {r.worth, r.boot_worth.high})
-      if (!std::isnan(v) && v > top) top = std::min(1.0, std::ceil(v * 4) / 4);
+      if (!std::isnan(v) && v > top) top = std::min(1.0, std::ceil(v * 5) / 5);
   const std::string worths = roleChart(
       "worths", "Plackett-Luce worths per role with participant-bootstrap 95% intervals", a, top,
       "worth", [](const RankingRow& r) { return r.worth; },

@@ -49,8 +49,9 @@ std::string markdownReport(const StudyData& data, const Analysis& a) {
        std::to_string(a.practice_responses) + " practice responses left out, " +
        std::to_string(a.excluded_responses) + " responses of excluded participants left out.\n\n";
   o += "Options: incomplete participants " +
-       std::string(a.options.include_incomplete ? "kept" : "left out") + "; at most " +
-       std::to_string(a.options.max_failed_checks) + " failed attention checks" +
+       std::string(a.options.include_incomplete ? "kept" : "left out") +
+       "; participants with more than " + std::to_string(a.options.max_failed_checks) +
+       " failed attention checks left out" +
        (a.attention_recorded ? "" : " (the study recorded no attention checks)") + "; " +
        (a.options.bootstrap_resamples > 0
             ? std::to_string(a.options.bootstrap_resamples) +

@@ -13,18 +13,24 @@ trap 'rm -rf "$T"' EXIT
 "$BIN" study simulate --db "$T/study.sqlite" --participants 3450 --seed 1 >/dev/null
 responses=$(sqlite3 "$T/study.sqlite" "SELECT count(*) FROM responses")
 median() { sort -g | awk '{v[NR] = $1} END {print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2}'; }
-run() {  # run LABEL TARGET ARGS...: the median wall time of RUNS runs, against the target (s)
+# run LABEL TARGET ARGS...: the medians of RUNS runs' wall time and CPU time (user + system),
+# the wall time against the target (s). On a shared machine the wall time includes waiting for
+# the CPU; the CPU time does not.
+run() {
   local label="$1" target="$2"
   shift 2
+  : >"$T/times"
   for ((i = 0; i < RUNS; ++i)); do
     rm -rf "$T/report"
-    local start end
-    start=$(date +%s.%N)
-    "$BIN" analyze --db "$T/study.sqlite" --out "$T/report" "$@" >/dev/null
-    end=$(date +%s.%N)
-    echo "$end - $start" | bc
-  done | median | awk -v l="$label" -v t="$target" -v n="$responses" \
-    '{printf "analyze %s on %d responses: median %.2f s (target < %s s) %s\n", l, n, $1, t, ($1 < t ? "ok" : "MISSED")}'
+    /usr/bin/time -f "%e %U %S" -a -o "$T/times" \
+      "$BIN" analyze --db "$T/study.sqlite" --out "$T/report" "$@" >/dev/null
+  done
+  local wall cpu
+  wall=$(awk '{print $1}' "$T/times" | median)
+  cpu=$(awk '{print $2 + $3}' "$T/times" | median)
+  awk -v l="$label" -v t="$target" -v n="$responses" -v w="$wall" -v c="$cpu" 'BEGIN {
+    printf "analyze %s on %d responses: median %.2f s wall, %.2f s CPU (target < %s s) %s\n",
+           l, n, w, c, t, (w < t ? "ok" : "MISSED")}'
 }
 run "--bootstrap 0" 2 --bootstrap 0
 run "(1,000 bootstrap resamples)" 10
