@@ -187,6 +187,8 @@ std::string markdownReport(const StudyData& data, const Analysis& a) {
          (t.m > 0 ? std::string(" (") + toString(t.page.method) + ")" : "") + ". The paper (§6, " +
          std::to_string(kPaperRankingParticipants) +
          " participants): " + std::string(kPaperRankingFindings[i]) + ".\n\n";
+    o += "Wilcoxon signed-rank tests of appropriateness (W+ sums the ranks of the rankings that "
+         "put the first role above the second), two-sided, Holm-adjusted over the six pairs.\n\n";
     o += "| pair | n (non-zero) | W+ | W− | p | p (Holm) |\n| --- | ---: | ---: | ---: | ---: | "
          "---: |\n";
     for (const PostHocRow& r : a.posthoc) {
