@@ -27,9 +27,9 @@ endif()
 # (symbolic links into the source tree, so they follow every edit) next to BUILD/gesturelab.
 # The executable looks for either relative to itself (cli/data_lookup.h).
 set(GESTURELAB_DATA_DESTINATION share/gesturelab)
-set(GESTURELAB_DATA_ENTRIES lexicon presets.xml agents utterances)
+set(GESTURELAB_DATA_ENTRIES lexicon presets.xml agents utterances sets)
 set(GESTURELAB_DATA_SOURCES synth/data/lexicon synth/data/presets.xml stimuli/data/agents
-    stimuli/data/utterances)
+    stimuli/data/utterances stimuli/sets)
 set(GESTURELAB_STAGED_DATA "${PROJECT_BINARY_DIR}/${GESTURELAB_DATA_DESTINATION}")
 file(MAKE_DIRECTORY "${GESTURELAB_STAGED_DATA}")
 foreach(entry source IN ZIP_LISTS GESTURELAB_DATA_ENTRIES GESTURELAB_DATA_SOURCES)
@@ -53,6 +53,7 @@ find_package(PkgConfig REQUIRED)
 add_subdirectory(base)
 add_subdirectory(synth)
 add_subdirectory(render)
+add_subdirectory(stimuli)
 add_subdirectory(cli)
 
 # `cpack -G DEB` in the build directory: gesturelab_VERSION_ARCH.deb installing /usr/bin/gesturelab

@@ -1,8 +1,11 @@
 # The one `gesturelab` executable: wires the modules together, nothing else.
 # gesturelab_cli: the command line's pieces that the tests link too (data lookup, options).
-add_library(gesturelab_cli STATIC data_lookup.cpp expressivity_options.cpp compare_command.cpp)
+add_library(gesturelab_cli STATIC data_lookup.cpp expressivity_options.cpp compare_command.cpp
+            stimuli_command.cpp)
 add_library(gesturelab::cli ALIAS gesturelab_cli)
-target_link_libraries(gesturelab_cli PUBLIC gesturelab::synth CLI11::CLI11 gesturelab::options)
+target_link_libraries(gesturelab_cli PUBLIC gesturelab::synth gesturelab::stimuli CLI11::CLI11
+                      gesturelab::options)
+target_compile_definitions(gesturelab_cli PRIVATE GESTURELAB_VERSION="${PROJECT_VERSION}")
 
 add_executable(gesturelab main.cpp)
 target_link_libraries(gesturelab PRIVATE gesturelab::cli gesturelab::synth gesturelab::render

@@ -12,6 +12,7 @@
 #include "cli/compare_command.h"
 #include "cli/data_lookup.h"
 #include "cli/expressivity_options.h"
+#include "cli/stimuli_command.h"
 #include "render/clip.h"
 #include "render/composite.h"
 #include "render/encoder.h"
@@ -19,6 +20,7 @@
 #include "render/gl_context.h"
 #include "render/limits.h"
 #include "render/stills.h"
+#include "stimuli/error.h"
 #include "synth/data_dir.h"
 #include "synth/error.h"
 #include "synth/export.h"
@@ -219,6 +221,7 @@ int demo(const std::string& out_dir, const synth::DataDir& data) {
       "\nwrote %s/{neutral,abrupt}.{json,bvh,bap,wav,mp4,png}, {neutral,abrupt}_sheet.png,\n"
       "      pair_neutral_abrupt.mp4 (A = neutral, B = abrupt)\n",
       out_dir.c_str());
+  cli::stimuliDemo(out_dir, data);
   return 0;
 }
 
@@ -347,6 +350,9 @@ int main(int argc, char** argv) {
   cli::CompareCommand cc;
   CLI::App* compare_cmd = cc.add(app);
 
+  cli::StimuliCommand stc;
+  CLI::App* stimuli_cmd = stc.add(app);
+
   std::string demo_out = "out/demo";
   CLI::App* demo_cmd = app.add_subcommand("demo", "the main job on built-in data");
   demo_cmd->add_option("--out", demo_out, "output directory")->capture_default_str();
@@ -390,12 +396,17 @@ int main(int argc, char** argv) {
     }
     if (*compare_cmd)
       return cc.run([&] { return findData(*data_flag, data_option).dir; }, std::cout);
+    if (*stimuli_cmd)
+      return stc.run([&] { return findData(*data_flag, data_option).dir; }, std::cout);
     if (*render_cmd) return runRender(rc, findData(*data_flag, data_option).dir);
     if (*demo_cmd) return demo(demo_out, findData(*data_flag, data_option).dir);
   } catch (const synth::SynthError& e) {
     std::fprintf(stderr, "gesturelab: error: %s\n", e.what());
     return 1;
   } catch (const render::RenderError& e) {
+    std::fprintf(stderr, "gesturelab: error: %s\n", e.what());
+    return 1;
+  } catch (const stimuli::StimuliError& e) {
     std::fprintf(stderr, "gesturelab: error: %s\n", e.what());
     return 1;
   } catch (const std::exception& e) {

@@ -23,6 +23,7 @@ add_library(gesturelab_render
   composite.cpp
   clip.cpp
   stills.cpp
+  decoder.cpp
 )
 add_library(gesturelab::render ALIAS gesturelab_render)
 # The RGBA -> yuv420p loops are written for the vectoriser, which GCC's -O2 cost model ("very

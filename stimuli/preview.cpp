@@ -1,0 +1,133 @@
+#include "stimuli/preview.h"
+
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+namespace gesturelab::stimuli {
+
+namespace {
+
+std::string esc(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string num(double v, const char* fmt = "%.2f") {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
+}
+
+std::string setting(const synth::Expressivity& e) {
+  std::string s;
+  for (std::string_view n : synth::Expressivity::kNames)
+    s += (s.empty() ? "" : " ") + std::string(n) + "=" + num(e[n], "%g");
+  return s;
+}
+
+std::string video(const std::string& path) {
+  return "<video controls preload=\"none\" src=\"" + esc(path) + "\"></video>";
+}
+
+}  // namespace
+
+std::string previewHtml(const Manifest& m) {
+  std::map<std::string, const ManifestClip*> clips;
+  for (const ManifestClip& c : m.clips) clips[c.id] = &c;
+  std::map<std::string, const ManifestComposite*> composites;
+  for (const ManifestComposite& c : m.composites) composites[c.id] = &c;
+  auto member = [&](const std::string& id, const std::string& label) {
+    std::ostringstream o;
+    const auto it = clips.find(id);
+    o << "<figure><figcaption><b>" << esc(label) << "</b> " << esc(id);
+    if (it == clips.end()) {
+      o << "</figcaption></figure>";
+      return o.str();
+    }
+    const ManifestClip& c = *it->second;
+    o << "<br><small>" << esc(setting(c.expressivity)) << "</small></figcaption>";
+    o << "<img alt=\"still of " << esc(id) << "\" src=\"" << esc(c.still) << "\">";
+    o << video(c.path) << "</figure>";
+    return o.str();
+  };
+
+  std::ostringstream o;
+  o << "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>Stimulus set "
+    << esc(m.set) << "</title>\n<style>\n"
+    << "body{font-family:sans-serif;margin:1em;background:#f4f4f4;color:#222}\n"
+    << "section{background:#fff;margin:0 0 1em;padding:.6em 1em;border:1px solid #ccc}\n"
+    << "section.warn{border:3px solid #c00}\n"
+    << "figure{display:inline-block;vertical-align:top;margin:.3em;width:330px}\n"
+    << "figure img,figure video{display:block;width:320px}\n"
+    << "table{border-collapse:collapse}td,th{padding:1px 8px;text-align:right}\n"
+    << "td:first-child,th:first-child{text-align:left}\n"
+    << ".composite video{width:640px}\n</style></head><body>\n";
+  o << "<h1>Stimulus set " << esc(m.set) << "</h1>\n<p>" << m.clips.size() << " clips, "
+    << m.composites.size() << " composites, " << m.pairs.size() << " forced-choice pairs, "
+    << m.rankings.size() << " ranking groups. Built by " << esc(m.program)
+    << (m.shard ? " (shard " + esc(*m.shard) + ")" : "")
+    << ". Pairs whose mean screen difference is below " << num(m.min_difference_px)
+    << " px are framed in red. Difference: the hands' mean pixel distance between A and B over "
+       "the frames where either moves (gesturelab compare).</p>\n";
+
+  o << "<h2>Forced-choice pairs</h2>\n";
+  for (const ManifestPair& p : m.pairs) {
+    const Difference& d = p.difference;
+    o << "<section id=\"" << esc(p.id) << "\"" << (p.perceptible ? "" : " class=\"warn\"")
+      << "><h3>" << esc(p.id) << "</h3>\n<p>" << esc(p.utterance) << ": " << esc(p.dimension) << " "
+      << esc(p.direction) << " to " << num(p.value, "%g") << " (" << esc(p.order) << ")</p>\n";
+    o << "<table><tr><th>at " << d.width << "x" << d.height
+      << "</th><th>mean px</th><th>wrist "
+         "px</th><th>p95 px</th><th>max px</th><th>closure</th><th>frames</th></tr>"
+      << "<tr><td>A vs B</td><td>" << num(d.mean_px) << "</td><td>" << num(d.wrist_px)
+      << "</td><td>" << num(d.p95_px) << "</td><td>" << num(d.max_px) << "</td><td>"
+      << num(d.closure_diff, "%.3f") << "</td><td>" << d.frames_compared << "/" << d.frames_total
+      << "</td></tr></table>\n<p><small>feature deltas B-A:";
+    for (const auto& [name, v] : d.feature_deltas) o << " " << esc(name) << " " << num(v, "%+.3g");
+    o << "</small></p>\n";
+    o << member(p.members[0], "A") << member(p.members[1], "B") << "\n";
+    if (p.composite && composites.count(*p.composite)) {
+      o << "<div class=\"composite\"><p>composite (" << esc(composites[*p.composite]->layout)
+        << ")</p>" << video(composites[*p.composite]->path) << "</div>\n";
+    }
+    o << "</section>\n";
+  }
+  o << "<h2>Ranking groups</h2>\n";
+  for (const ManifestRanking& r : m.rankings) {
+    o << "<section id=\"" << esc(r.id) << "\"><h3>" << esc(r.id) << "</h3>\n<p>" << esc(r.utterance)
+      << ", intent " << esc(r.intent) << ", Latin-square row " << r.order << ": ";
+    for (std::size_t i = 0; i < 4; ++i)
+      o << (i ? ", " : "") << (i + 1) << " = " << esc(r.conditions[i]);
+    o << "</p>\n";
+    for (std::size_t i = 0; i < 4; ++i) o << member(r.members[i], std::to_string(i + 1));
+    o << "\n";
+    if (r.composite && composites.count(*r.composite)) {
+      o << "<div class=\"composite\"><p>composite (" << esc(composites[*r.composite]->layout)
+        << ")</p>" << video(composites[*r.composite]->path) << "</div>\n";
+    }
+    o << "</section>\n";
+  }
+  o << "</body></html>\n";
+  return o.str();
+}
+
+}  // namespace gesturelab::stimuli
