@@ -721,6 +721,7 @@ BuildResult buildSet(const StimulusSet& set, const Inputs& inputs, const BuildOp
   if (options.shard.count > 1)
     m.shard = std::to_string(options.shard.index) + "/" + std::to_string(options.shard.count);
   m.min_difference_px = options.min_difference_px;
+  m.video = {video.width, video.height, video.fps, video.crf, video.x264_preset};
   for (const std::string& id : sel.clips) {
     const ClipJob& c = x.clip(id);
     const FileRecord& r = state.files.at(c.path);

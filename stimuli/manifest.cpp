@@ -116,6 +116,11 @@ std::string manifestJson(const Manifest& m) {
   root["set_hash"] = m.set_hash;
   if (m.shard) root["shard"] = *m.shard;
   root["min_difference_px"] = m.min_difference_px;
+  root["video"] = {{"width", m.video.width},
+                   {"height", m.video.height},
+                   {"fps", m.video.fps},
+                   {"crf", m.video.crf},
+                   {"x264_preset", m.video.x264_preset}};
   Json clips = Json::array();
   for (const ManifestClip& c : m.clips) {
     Json j;
@@ -206,6 +211,14 @@ Manifest parseManifest(const std::string& text, const std::string& file) {
   m.set_hash = top.strOr("set_hash", "");
   m.shard = top.optStr("shard");
   m.min_difference_px = top.numOr("min_difference_px", 0);
+  if (root.contains("video")) {
+    const Fields v(root.at("video"), file, "the manifest's video");
+    m.video.width = v.integer("width");
+    m.video.height = v.integer("height");
+    m.video.fps = v.integer("fps");
+    m.video.crf = v.integer("crf");
+    m.video.x264_preset = v.str("x264_preset");
+  }
   for (const Json& j : arrayField(root, "clips", file)) {
     const Fields f(j, file, "clip " + (j.is_object() && j.contains("id") ? j["id"].dump() : "?"));
     ManifestClip c;

@@ -65,6 +65,12 @@ struct ManifestRanking {
   std::optional<std::string> composite;
 };
 
+// The set's video settings (the clips' size is the composites' cell size).
+struct ManifestVideo {
+  int width = 0, height = 0, fps = 0, crf = 0;
+  std::string x264_preset;
+};
+
 struct Manifest {
   int version = kManifestVersion;
   std::string set;       // the set's name
@@ -72,6 +78,7 @@ struct Manifest {
   std::string set_hash;  // stimuli/build.h expansionHash: equal for every shard of one set
   std::optional<std::string> shard;  // "K/N" for a shard's manifest
   double min_difference_px = 0;
+  ManifestVideo video;
   std::vector<ManifestClip> clips;
   std::vector<ManifestComposite> composites;
   std::vector<ManifestPair> pairs;

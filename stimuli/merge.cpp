@@ -164,6 +164,7 @@ void mergeSets(const std::vector<std::string>& dirs, const std::string& out_dir)
   out.program = first.program;
   out.set_hash = first.set_hash;
   out.min_difference_px = first.min_difference_px;
+  out.video = first.video;
   out.clips = values(clips);
   out.composites = values(composites);
   out.pairs = values(pairs);

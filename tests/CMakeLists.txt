@@ -52,6 +52,12 @@ target_link_libraries(render_tests PRIVATE gesturelab::render gesturelab::base G
 gesturelab_test_data(render_tests)
 gtest_discover_tests(render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
 
+# Stimulus sets without rendering: the set format, expansion, hashes, shards, the manifest.
+add_executable(stimuli_tests stimuli/stimuli_test.cpp)
+target_link_libraries(stimuli_tests PRIVATE gesturelab::stimuli GTest::gtest_main gesturelab::options)
+gesturelab_test_data(stimuli_tests)
+gtest_discover_tests(stimuli_tests PROPERTIES LABELS stimuli DISCOVERY_TIMEOUT 60)
+
 # The command line's pieces: the data directory lookup.
 add_executable(cli_tests cli/data_lookup_test.cpp)
 target_link_libraries(cli_tests PRIVATE gesturelab::cli GTest::gtest_main gesturelab::options)
