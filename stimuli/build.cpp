@@ -450,17 +450,14 @@ BuildResult buildSet(const StimulusSet& set, const Inputs& inputs, const BuildOp
       clip_todo.push_back(&c);
     }
   }
-  std::set<std::string> clip_todo_paths;
-  for (const ClipJob* c : clip_todo) clip_todo_paths.insert(c->path);
   std::vector<const CompositeJob*> comp_todo;
   for (const std::string& id : sel.composites) {
     const CompositeJob& c = *findById(x.composites, id);
     FileRecord& r = state.files[c.path];
     bool rehashed = false;
-    const bool member_rebuilt = std::any_of(
-        c.members.begin(), c.members.end(),
-        [&](const std::string& m) { return clip_todo_paths.count(x.clip(m).path) > 0; });
-    if (!member_rebuilt && upToDate(dir, c.path, "", c.input_hash, r, rehashed)) {
+    // A member rebuilt with the same input hash is the same file again (builds are
+    // deterministic), so it does not make its composites stale.
+    if (upToDate(dir, c.path, "", c.input_hash, r, rehashed)) {
       ++result.composites_skipped;
       state_changed = state_changed || rehashed;
     } else {

@@ -44,8 +44,11 @@ std::string setting(const synth::Expressivity& e) {
   return s;
 }
 
-std::string video(const std::string& path) {
-  return "<video controls preload=\"none\" src=\"" + esc(path) + "\"></video>";
+// A video that loads nothing until played; `poster`, if given, is shown before.
+std::string video(const std::string& path, const std::string& poster = "") {
+  return "<video controls preload=\"none\"" +
+         (poster.empty() ? std::string() : " poster=\"" + esc(poster) + "\"") + " src=\"" +
+         esc(path) + "\"></video>";
 }
 
 }  // namespace
@@ -66,7 +69,7 @@ std::string previewHtml(const Manifest& m) {
     const ManifestClip& c = *it->second;
     o << "<br><small>" << esc(setting(c.expressivity)) << "</small></figcaption>";
     o << "<img alt=\"still of " << esc(id) << "\" src=\"" << esc(c.still) << "\">";
-    o << video(c.path) << "</figure>";
+    o << video(c.path, c.still) << "</figure>";
     return o.str();
   };
 

@@ -71,6 +71,10 @@ set_tests_properties(cli PROPERTIES LABELS cli)
 add_test(NAME render_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_cli_test.sh
          $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
 set_tests_properties(render_cli PROPERTIES LABELS "cli;render")
+# `gesturelab stimuli build|merge|check` on a tiny set: incremental, resumable, shards, errors.
+add_test(NAME stimuli_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/stimuli_cli_test.sh
+         $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
+set_tests_properties(stimuli_cli PROPERTIES LABELS stimuli TIMEOUT 300)
 # `cmake --install` of this build tree, moved elsewhere, finds its data relative to itself; and
 # `cpack -G DEB` makes a package with the installed layout under /usr.
 add_test(NAME install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/install_test.sh
@@ -85,6 +89,10 @@ set_tests_properties(bvh_three PROPERTIES LABELS outside)
 add_test(NAME mp4_chromium COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/outside/mp4_chromium_test.sh
          $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
 set_tests_properties(mp4_chromium PROPERTIES LABELS outside TIMEOUT 120)
+# Chromium opens a stimulus set's preview.html without errors.
+add_test(NAME stimuli_preview COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/outside/stimuli_preview_test.sh
+         $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
+set_tests_properties(stimuli_preview PROPERTIES LABELS "outside;stimuli" TIMEOUT 120)
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)

@@ -137,8 +137,7 @@ TEST(BuiltinSets, PaperTest2ExpansionCountsRolesAndLatinSquare) {
   }
   for (const RankingJob& r : x.rankings) {
     std::set<std::string> conditions(r.conditions.begin(), r.conditions.end());
-    EXPECT_EQ(conditions,
-              (std::set<std::string>{"neutral", "strong", "slight", "inconsistent"}));
+    EXPECT_EQ(conditions, (std::set<std::string>{"neutral", "strong", "slight", "inconsistent"}));
     const synth::Expressivity neutral = x.clip(r.utterance + "-neutral").expressivity;
     for (std::size_t pos = 0; pos < 4; ++pos) {
       const ClipJob& c = x.clip(r.members[pos]);
@@ -148,9 +147,11 @@ TEST(BuiltinSets, PaperTest2ExpansionCountsRolesAndLatinSquare) {
       EXPECT_EQ(*c.intent, r.intent);
       if (c.role == "inconsistent") {
         // Differs from the strong variant in at least two dimensions (its manner contradicts).
-        const synth::Expressivity strong = x.clip(r.utterance + "-" + r.intent + "-strong").expressivity;
+        const synth::Expressivity strong =
+            x.clip(r.utterance + "-" + r.intent + "-strong").expressivity;
         int differ = 0;
-        for (std::string_view d : synth::Expressivity::kNames) differ += c.expressivity[d] != strong[d];
+        for (std::string_view d : synth::Expressivity::kNames)
+          differ += c.expressivity[d] != strong[d];
         EXPECT_GE(differ, 2) << c.id;
         continue;
       }
@@ -287,9 +288,10 @@ TEST(SetFormat, BadFilesNameTheirLine) {
       {"odd size", setText("  <video width=\"321\"/>\n" + kSingle), 4, "width must be even"},
       {"unknown x264 preset", setText("  <video x264-preset=\"quick\"/>\n" + kSingle), 4,
        "unknown x264 preset 'quick'"},
-      {"bad layout", setText("  <single-parameter layout=\"stacked\">\n"
-                             "    <dimension name=\"spc\" increase=\"1\"/>\n"
-                             "  </single-parameter>\n"),
+      {"bad layout",
+       setText("  <single-parameter layout=\"stacked\">\n"
+               "    <dimension name=\"spc\" increase=\"1\"/>\n"
+               "  </single-parameter>\n"),
        4, "unknown pair layout 'stacked'"},
       {"not a latin square",
        setText("  <combined>\n    <intent name=\"abrupt\"><inconsistent tmp=\"-1\"/></intent>\n"
@@ -335,9 +337,10 @@ TEST(SetFormat, MissingFilesAndUnknownIntentsNameTheirLine) {
     EXPECT_EQ(e.line(), 2) << e.what();
     EXPECT_NE(std::string(e.what()).find("nowhere.apml"), std::string::npos) << e.what();
   }
-  std::ofstream(path) << setText("  <combined>\n    <intent name=\"dreamy\">\n"
-                                 "      <inconsistent tmp=\"1\"/>\n    </intent>\n"
-                                 "  </combined>\n");
+  std::ofstream(path) << setText(
+      "  <combined>\n    <intent name=\"dreamy\">\n"
+      "      <inconsistent tmp=\"1\"/>\n    </intent>\n"
+      "  </combined>\n");
   const StimulusSet set2 = loadStimulusSet(path);
   const Inputs in = loadInputs(set2, dataRoot(), kVersion);
   try {
