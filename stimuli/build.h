@@ -26,7 +26,7 @@ inline constexpr double kDefaultMinDifferencePx = 5.0;
 // The --dry-run estimate: measured cost of one output frame of 320x240 pixels (render or decode,
 // and x264 veryfast encode) on one core of the reference 2-core machine, seconds per pixel-frame
 // scaled by area. An estimate, not a promise.
-inline constexpr double kEstimatedSecondsPerMegapixelFrame = 0.030;
+inline constexpr double kEstimatedSecondsPerMegapixelFrame = 0.036;
 
 struct Shard {
   int index = 1, count = 1;  // K of N, 1 <= K <= N

@@ -47,6 +47,7 @@ add_executable(render_tests
   render/composite_test.cpp
   render/clip_test.cpp
   render/yuv_test.cpp
+  render/decoder_test.cpp
 )
 target_link_libraries(render_tests PRIVATE gesturelab::render gesturelab::base GTest::gtest_main gesturelab::options)
 gesturelab_test_data(render_tests)
