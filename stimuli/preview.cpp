@@ -58,7 +58,9 @@ std::string previewHtml(const Manifest& m) {
   for (const ManifestClip& c : m.clips) clips[c.id] = &c;
   std::map<std::string, const ManifestComposite*> composites;
   for (const ManifestComposite& c : m.composites) composites[c.id] = &c;
-  auto member = [&](const std::string& id, const std::string& label) {
+  // A member: with a composite on the page, its still and a link to its clip; without one (the
+  // separate layout), its clip as a video with the still as poster.
+  auto member = [&](const std::string& id, const std::string& label, bool with_composite) {
     std::ostringstream o;
     const auto it = clips.find(id);
     o << "<figure><figcaption><b>" << esc(label) << "</b> " << esc(id);
@@ -66,10 +68,15 @@ std::string previewHtml(const Manifest& m) {
       o << "</figcaption></figure>";
       return o.str();
     }
-    const ManifestClip& c = *it->second;
-    o << "<br><small>" << esc(setting(c.expressivity)) << "</small></figcaption>";
-    o << "<img alt=\"still of " << esc(id) << "\" src=\"" << esc(c.still) << "\">";
-    o << video(c.path, c.still) << "</figure>";
+    const ManifestClip* c = it->second;
+    o << "<br><small>" << esc(setting(c->expressivity)) << "</small></figcaption>";
+    if (with_composite) {
+      o << "<img alt=\"still of " << esc(id) << "\" src=\"" << esc(c->still) << "\">";
+      o << "<a href=\"" << esc(c->path) << "\">clip</a>";
+    } else {
+      o << video(c->path, c->still);
+    }
+    o << "</figure>";
     return o.str();
   };
 
@@ -107,8 +114,10 @@ std::string previewHtml(const Manifest& m) {
       << "</td></tr></table>\n<p><small>feature deltas B-A:";
     for (const auto& [name, v] : d.feature_deltas) o << " " << esc(name) << " " << num(v, "%+.3g");
     o << "</small></p>\n";
-    o << member(p.members[0], "A") << member(p.members[1], "B") << "\n";
-    if (p.composite && composites.count(*p.composite)) {
+    const bool pair_composite = p.composite && composites.count(*p.composite);
+    o << member(p.members[0], "A", pair_composite) << member(p.members[1], "B", pair_composite)
+      << "\n";
+    if (pair_composite) {
       o << "<div class=\"composite\"><p>composite (" << esc(composites[*p.composite]->layout)
         << ")</p>" << video(composites[*p.composite]->path) << "</div>\n";
     }
@@ -121,9 +130,11 @@ std::string previewHtml(const Manifest& m) {
     for (std::size_t i = 0; i < 4; ++i)
       o << (i ? ", " : "") << (i + 1) << " = " << esc(r.conditions[i]);
     o << "</p>\n";
-    for (std::size_t i = 0; i < 4; ++i) o << member(r.members[i], std::to_string(i + 1));
+    const bool rank_composite = r.composite && composites.count(*r.composite);
+    for (std::size_t i = 0; i < 4; ++i)
+      o << member(r.members[i], std::to_string(i + 1), rank_composite);
     o << "\n";
-    if (r.composite && composites.count(*r.composite)) {
+    if (rank_composite) {
       o << "<div class=\"composite\"><p>composite (" << esc(composites[*r.composite]->layout)
         << ")</p>" << video(composites[*r.composite]->path) << "</div>\n";
     }

@@ -1,7 +1,7 @@
 // Chromium's view of a stimulus set's preview.html: the page loads from file:// without a
 // console error, a page error or a failed request; every still is decoded (naturalWidth > 0);
-// every video's source is one of the set's files and the first clip's and first composite's
-// metadata load with the manifest's duration. Optionally a full-page screenshot.
+// every video's source and clip link is one of the set's files, and the first two videos' metadata
+// load with the manifest's duration. Optionally a full-page screenshot.
 // Usage: node stimuli_preview_check.mjs SET_DIR [SCREENSHOT.png]
 import { chromium } from 'playwright-core';
 import fs from 'node:fs';
@@ -19,7 +19,13 @@ try {
   const problems = [];
   page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
   page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
-  page.on('requestfailed', (r) => problems.push(`request failed: ${r.url()}`));
+  // The media pipeline cancels its first read of a video once it has the metadata (a longer
+  // file is then read in ranges): net::ERR_ABORTED on a media request is not a failure.
+  page.on('requestfailed', (r) => {
+    const why = r.failure() ? r.failure().errorText : '?';
+    if (r.resourceType() === 'media' && why === 'net::ERR_ABORTED') return;
+    problems.push(`request failed: ${r.url()} (${why})`);
+  });
   await page.goto('file://' + path.resolve(dir, 'preview.html'), { waitUntil: 'load' });
   const images = await page.evaluate(() => [...document.images].map((i) => ({
     src: i.getAttribute('src'), ok: i.complete && i.naturalWidth > 0 })));
@@ -32,12 +38,15 @@ try {
   const files = new Set([...manifest.clips, ...manifest.composites].map((e) => e.path));
   const videos = await page.evaluate(() => [...document.querySelectorAll('video')].map((v) => v.getAttribute('src')));
   for (const v of videos) if (!files.has(v)) fail(`video ${v} is not in the manifest`);
+  const links = await page.evaluate(() => [...document.querySelectorAll('figure a')].map((a) => a.getAttribute('href')));
+  for (const l of links) if (!files.has(l)) fail(`link ${l} is not in the manifest`);
   const pairs = await page.evaluate(() => document.querySelectorAll('section').length);
   if (pairs !== manifest.pairs.length + manifest.rankings.length) {
     fail(`${pairs} sections for ${manifest.pairs.length} pairs and ${manifest.rankings.length} ranking groups`);
   }
   const byPath = new Map([...manifest.clips, ...manifest.composites].map((e) => [e.path, e]));
-  const probe = [manifest.clips[0].path, manifest.composites.length ? manifest.composites[0].path : null].filter(Boolean);
+  const probe = [...new Set(videos)].slice(0, 2);
+  if (probe.length === 0) fail('no video on the page');
   for (const src of probe) {
     const meta = await page.evaluate((s) => new Promise((resolve) => {
       const v = [...document.querySelectorAll('video')].find((x) => x.getAttribute('src') === s);
