@@ -93,7 +93,7 @@ set_tests_properties(mp4_chromium PROPERTIES LABELS outside TIMEOUT 120)
 # Chromium opens a stimulus set's preview.html without errors.
 add_test(NAME stimuli_preview COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/outside/stimuli_preview_test.sh
          $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
-set_tests_properties(stimuli_preview PROPERTIES LABELS "outside;stimuli" TIMEOUT 120)
+set_tests_properties(stimuli_preview PROPERTIES LABELS outside TIMEOUT 120)
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
