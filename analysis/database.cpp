@@ -514,7 +514,7 @@ class Reader {
 };
 
 std::string idFallback(std::string id) {
-  for (std::string_view prefix : {"pair-", "ranked-"})
+  for (std::string_view prefix : {"pair-", "rank-"})
     if (id.starts_with(prefix)) {
       id = id.substr(prefix.size());
       break;

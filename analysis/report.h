@@ -1,5 +1,5 @@
 // The analysis report: every output file rendered in memory first (analysis/report_csv.h,
-// report_markdown.h, report_html.h), then written all together (docs/formats.md section 15).
+// report_markdown.h, report_html.h), then written all together (docs/formats.md section 16).
 #pragma once
 
 #include <string>

@@ -1,4 +1,4 @@
-// The analysis's CSV tables (docs/formats.md section 15, "Analysis outputs"): RFC 4180, a header
+// The analysis's CSV tables (docs/formats.md section 16, "Analysis outputs"): RFC 4180, a header
 // row, '\n' line ends, UTF-8. Numbers in the shortest form that reads back to the same double
 // (std::to_chars), NA for an undefined value (R's and pandas' default missing value); logical
 // values TRUE/FALSE. The first columns of each file are fixed (formats.md); more may follow.

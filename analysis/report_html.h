@@ -1,4 +1,4 @@
-// report.html: the analysis as one self-contained HTML page (docs/formats.md section 15): inline
+// report.html: the analysis as one self-contained HTML page (docs/formats.md section 16): inline
 // CSS, inline SVG charts (recognition with intervals against chance and the paper's figures, the
 // confusion heat map, mean ranks, Plackett-Luce worths), no scripts, no external resources.
 #pragma once

@@ -202,7 +202,7 @@ std::string markdownReport(const StudyData& data, const Analysis& a) {
   }
   o += "## Files\n\nrecognition.csv, confusion.csv, agreement.csv, recognition_by_utterance.csv, "
        "recognition_by_direction.csv, participants.csv, ranking.csv, ranking_tests.csv, "
-       "ranking_posthoc.csv, responses_long.csv (docs/formats.md section 15), report.html.\n";
+       "ranking_posthoc.csv, responses_long.csv (docs/formats.md section 16), report.html.\n";
   return o;
 }
 

@@ -1,4 +1,4 @@
-// report.md: the analysis as Markdown (docs/formats.md section 15, "report.md").
+// report.md: the analysis as Markdown (docs/formats.md section 16, "report.md").
 #pragma once
 
 #include <string>

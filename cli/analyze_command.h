@@ -1,5 +1,5 @@
 // `gesturelab analyze --db FILE --out DIR`: the analysis of a study database (analysis/), its
-// recognition table on standard output and the report in DIR (docs/formats.md section 15). Also
+// recognition table on standard output and the report in DIR (docs/formats.md section 16). Also
 // the demo's study step: simulated participants, analysed.
 #pragma once
 

@@ -14,6 +14,7 @@
 #include "cli/data_lookup.h"
 #include "cli/expressivity_options.h"
 #include "cli/study_command.h"
+#include "cli/stimuli_command.h"
 #include "render/clip.h"
 #include "render/composite.h"
 #include "render/encoder.h"
@@ -21,6 +22,7 @@
 #include "render/gl_context.h"
 #include "render/limits.h"
 #include "render/stills.h"
+#include "stimuli/error.h"
 #include "synth/data_dir.h"
 #include "synth/error.h"
 #include "synth/export.h"
@@ -221,6 +223,7 @@ int demo(const std::string& out_dir, const synth::DataDir& data) {
       "\nwrote %s/{neutral,abrupt}.{json,bvh,bap,wav,mp4,png}, {neutral,abrupt}_sheet.png,\n"
       "      pair_neutral_abrupt.mp4 (A = neutral, B = abrupt)\n",
       out_dir.c_str());
+  cli::stimuliDemo(out_dir, data);
   cli::demoStudy(out_dir, std::cout);
   return 0;
 }
@@ -360,6 +363,8 @@ int main(int argc, char** argv) {
   CLI::App* analyze_cmd = ac.add(app);
   cli::StudyCommand stc;
   CLI::App* study_cmd = stc.add(app);
+  cli::StimuliCommand stic;
+  CLI::App* stimuli_cmd = stic.add(app);
 
   std::string demo_out = "out/demo";
   CLI::App* demo_cmd = app.add_subcommand("demo", "the main job on built-in data");
@@ -406,12 +411,17 @@ int main(int argc, char** argv) {
       return cc.run([&] { return findData(*data_flag, data_option).dir; }, std::cout);
     if (*analyze_cmd) return ac.run(std::cout);
     if (*study_cmd) return stc.run(std::cout);
+    if (*stimuli_cmd)
+      return stic.run([&] { return findData(*data_flag, data_option).dir; }, std::cout);
     if (*render_cmd) return runRender(rc, findData(*data_flag, data_option).dir);
     if (*demo_cmd) return demo(demo_out, findData(*data_flag, data_option).dir);
   } catch (const synth::SynthError& e) {
     std::fprintf(stderr, "gesturelab: error: %s\n", e.what());
     return 1;
   } catch (const render::RenderError& e) {
+    std::fprintf(stderr, "gesturelab: error: %s\n", e.what());
+    return 1;
+  } catch (const stimuli::StimuliError& e) {
     std::fprintf(stderr, "gesturelab: error: %s\n", e.what());
     return 1;
   } catch (const std::exception& e) {

@@ -47,10 +47,17 @@ add_executable(render_tests
   render/composite_test.cpp
   render/clip_test.cpp
   render/yuv_test.cpp
+  render/decoder_test.cpp
 )
 target_link_libraries(render_tests PRIVATE gesturelab::render gesturelab::base GTest::gtest_main gesturelab::options)
 gesturelab_test_data(render_tests)
 gtest_discover_tests(render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
+
+# Stimulus sets without rendering: the set format, expansion, hashes, shards, the manifest.
+add_executable(stimuli_tests stimuli/stimuli_test.cpp)
+target_link_libraries(stimuli_tests PRIVATE gesturelab::stimuli GTest::gtest_main gesturelab::options)
+gesturelab_test_data(stimuli_tests)
+gtest_discover_tests(stimuli_tests PROPERTIES LABELS stimuli DISCOVERY_TIMEOUT 60)
 
 # The command line's pieces: the data directory lookup.
 add_executable(cli_tests cli/data_lookup_test.cpp)
@@ -93,6 +100,10 @@ set_tests_properties(render_cli PROPERTIES LABELS "cli;render")
 add_test(NAME analyze_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze_cli_test.sh
          $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
 set_tests_properties(analyze_cli PROPERTIES LABELS "cli;analysis")
+# `gesturelab stimuli build|merge|check` on a tiny set: incremental, resumable, shards, errors.
+add_test(NAME stimuli_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/stimuli_cli_test.sh
+         $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
+set_tests_properties(stimuli_cli PROPERTIES LABELS stimuli TIMEOUT 300)
 # `cmake --install` of this build tree, moved elsewhere, finds its data relative to itself; and
 # `cpack -G DEB` makes a package with the installed layout under /usr.
 add_test(NAME install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/install_test.sh
@@ -107,6 +118,10 @@ set_tests_properties(bvh_three PROPERTIES LABELS outside)
 add_test(NAME mp4_chromium COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/outside/mp4_chromium_test.sh
          $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
 set_tests_properties(mp4_chromium PROPERTIES LABELS outside TIMEOUT 120)
+# Chromium opens a stimulus set's preview.html without errors.
+add_test(NAME stimuli_preview COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/outside/stimuli_preview_test.sh
+         $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
+set_tests_properties(stimuli_preview PROPERTIES LABELS outside TIMEOUT 120)
 
 # Chromium opens a simulated study's HTML report: no console errors, self-contained, every chart.
 add_test(NAME report_chromium COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/outside/report_chromium_test.sh

@@ -231,7 +231,7 @@ TEST(Database, TrialUtteranceFromTheStimuliTableElseTheId) {
   EXPECT_EQ(trialUtterance({"pair-1"}, stimuli), "gurley_brown");
   EXPECT_EQ(trialUtterance({"unknown-x", "c1"}, stimuli), "gurley_brown");
   EXPECT_EQ(trialUtterance({"pair-fig2-neutral-spc-increase"}, {}), "fig2");
-  EXPECT_EQ(trialUtterance({"ranked-short_offer-abrupt"}, {}), "short_offer");
+  EXPECT_EQ(trialUtterance({"rank-short_offer-abrupt-1"}, {}), "short_offer");
   EXPECT_EQ(trialUtterance({"plain"}, {}), "plain");
   EXPECT_EQ(trialUtterance({}, {}), "");
 }
