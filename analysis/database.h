@@ -31,8 +31,8 @@ StudyData readStudy(const std::string& path);
 // The utterance a trial showed (the utterance splits): the first of its stimulus ids that the
 // stimuli table knows with an utterance (a composite through its members); without a stimuli
 // table or an entry, the fallback reads the manifest id convention UTTERANCE-...: a leading
-// "pair-" or "rank-" (the stimulus builder's composite ids) is dropped and the rest up to the first '-' taken (the whole id when it
-// has none). Empty when the trial lists no stimulus.
+// "pair-" or "rank-" (the stimulus builder's composite ids) is dropped and the rest up to the first
+// '-' taken (the whole id when it has none). Empty when the trial lists no stimulus.
 std::string trialUtterance(const std::vector<std::string>& stimulus_ids,
                            const std::map<std::string, Stimulus>& stimuli);
 
