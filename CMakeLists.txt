@@ -30,6 +30,9 @@ set(GESTURELAB_DATA_DESTINATION share/gesturelab)
 set(GESTURELAB_DATA_ENTRIES lexicon presets.xml agents utterances)
 set(GESTURELAB_DATA_SOURCES synth/data/lexicon synth/data/presets.xml stimuli/data/agents
     stimuli/data/utterances)
+# The study runner's participant pages (gesturelab study serve).
+list(APPEND GESTURELAB_DATA_ENTRIES web)
+list(APPEND GESTURELAB_DATA_SOURCES study/web)
 set(GESTURELAB_STAGED_DATA "${PROJECT_BINARY_DIR}/${GESTURELAB_DATA_DESTINATION}")
 file(MAKE_DIRECTORY "${GESTURELAB_STAGED_DATA}")
 foreach(entry source IN ZIP_LISTS GESTURELAB_DATA_ENTRIES GESTURELAB_DATA_SOURCES)

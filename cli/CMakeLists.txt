@@ -4,6 +4,9 @@ add_library(gesturelab_cli STATIC data_lookup.cpp expressivity_options.cpp compa
 # The study and analysis commands (and the demo's study step).
 target_sources(gesturelab_cli PRIVATE analyze_command.cpp study_command.cpp)
 target_link_libraries(gesturelab_cli PUBLIC gesturelab::analysis gesturelab::study)
+# The study runner's server (gesturelab study serve).
+target_sources(gesturelab_cli PRIVATE study_serve_command.cpp)
+target_link_libraries(gesturelab_cli PUBLIC gesturelab::study_runner)
 add_library(gesturelab::cli ALIAS gesturelab_cli)
 target_link_libraries(gesturelab_cli PUBLIC gesturelab::synth CLI11::CLI11 gesturelab::options)
 

@@ -14,6 +14,7 @@
 #include "cli/data_lookup.h"
 #include "cli/expressivity_options.h"
 #include "cli/study_command.h"
+#include "cli/study_serve_command.h"
 #include "render/clip.h"
 #include "render/composite.h"
 #include "render/encoder.h"
@@ -354,6 +355,8 @@ int main(int argc, char** argv) {
   CLI::App* analyze_cmd = ac.add(app);
   cli::StudyCommand stc;
   CLI::App* study_cmd = stc.add(app);
+  cli::StudyServeCommand ssc;
+  ssc.add(*study_cmd);
 
   std::string demo_out = "out/demo";
   CLI::App* demo_cmd = app.add_subcommand("demo", "the main job on built-in data");
@@ -399,6 +402,7 @@ int main(int argc, char** argv) {
     if (*compare_cmd)
       return cc.run([&] { return findData(*data_flag, data_option).dir; }, std::cout);
     if (*analyze_cmd) return ac.run(std::cout);
+    if (ssc.selected()) return ssc.run(std::cout);
     if (*study_cmd) return stc.run(std::cout);
     if (*render_cmd) return runRender(rc, findData(*data_flag, data_option).dir);
     if (*demo_cmd) return demo(demo_out, findData(*data_flag, data_option).dir);

@@ -115,3 +115,12 @@ endif()
 add_test(NAME standalone COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/repo/standalone_test.sh
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(standalone PROPERTIES LABELS repo)
+
+# The study runner: the randomisation's invariants over many seeds, and the HTTP API on an
+# ephemeral loopback port over a temporary database (refusals, Range, admin, restart, kill -9).
+add_executable(study_tests study/randomise_test.cpp study/server_test.cpp)
+target_link_libraries(study_tests PRIVATE gesturelab::study_runner gesturelab::study
+                      SQLite::SQLite3 nlohmann_json::nlohmann_json PkgConfig::HTTPLIB
+                      Threads::Threads GTest::gtest_main gesturelab::options)
+target_include_directories(study_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+gtest_discover_tests(study_tests PROPERTIES LABELS study DISCOVERY_TIMEOUT 60)

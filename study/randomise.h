@@ -1,0 +1,96 @@
+// The default study of a stimulus set and each participant's randomised trial sequence: pure
+// functions of the set, the participant's list and seed, so that a participant's whole sequence
+// can be rebuilt from participants.seed (docs/study-runner.md, "Randomisation").
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "study/manifest.h"
+
+namespace gesturelab::study {
+
+// One forced-choice pair of a set: an utterance's neutral clip and one modified clip.
+struct ChoicePair {
+  std::string utterance, dimension, direction;  // the modified clip's change from neutral
+  std::string neutral, modified;                // clip ids
+};
+
+// One ranking group: an utterance's neutral clip and its strong, slight and inconsistent clips
+// of one intent (formats.md section 14's roles), in that role order.
+struct RankingGroup {
+  std::string utterance, intent;
+  std::array<std::string, 4> clips;  // ids, in kRankingRoles order
+};
+inline constexpr std::array<const char*, 4> kRankingRoles = {"neutral", "strong", "slight",
+                                                             "inconsistent"};
+
+// The default study of a set: every (neutral, modified) pair of an utterance and every complete
+// ranking group, dealt into `lists` lists. Pairs are sorted by (dimension, direction, utterance)
+// and pair k goes to list k mod lists, so every list has each dimension's pairs within one of
+// each other; every list has every ranking group.
+struct StudyDesign {
+  std::vector<ChoicePair> pairs;
+  std::vector<RankingGroup> rankings;
+  int lists = 1;
+  int practice_trials = 1;          // forced-choice trials recorded as kind 'practice', first
+  bool forced_choice_first = true;  // the block order: forced choice, then ranking
+};
+inline constexpr int kMaxLists = 64;
+
+// Builds the default design of `set` (pairs and groups in a fixed, sorted order). Throws
+// StudyError naming the manifest when the set has no pair and no complete ranking group, when a
+// ranking group lacks a role or has one twice, or when `lists` is outside 1..kMaxLists or
+// exceeds the number of pairs.
+StudyDesign defaultDesign(const StimulusSet& set, int lists);
+
+// A trial as planned for one participant (the fields of a trials row).
+struct PlannedTrial {
+  std::string kind;  // practice | forced_choice | ranking
+  std::vector<std::string> stimulus_ids;
+  std::optional<std::string> correct_dimension, correct_direction, intent;
+};
+
+// The participant's sequence (practice, then the blocks in the design's order), a pure function
+// of (design, list, seed):
+//  - forced choice: the list's pairs; A/B order counterbalanced (within each dimension the
+//    neutral-first and modified-first pairs differ by at most one, and over the whole block by
+//    at most one); correct_direction is the change from the first clip to the second, so it is
+//    the pair's direction when the neutral clip is first and the opposite otherwise;
+//  - order: uniformly random among the orders with no two consecutive trials of the same
+//    dimension, drawn step by step (see sequenceAvoidingRepeats); the ranking block likewise
+//    with no two consecutive trials of the same intent;
+//  - ranking positions: a Latin-square rotation of a seeded base order, so that over the
+//    participant's ranking trials each role stands in each position equally often (within one);
+//  - practice: `practice_trials` of the list's pairs drawn by the seed, kind 'practice'.
+std::vector<PlannedTrial> planTrials(const StudyDesign& design, int list, std::uint64_t seed);
+
+// The list a new participant gets: the least filled (fewest participants so far), the lowest
+// index among equals. `filled[i]` is list i's count; its size is the number of lists.
+int leastFilledList(const std::vector<int>& filled);
+
+// The random numbers: SplitMix64 (Steele, Lea & Flood 2014), the same on every platform, and an
+// unbiased integer below n by rejection (Lemire 2019's bound). std:: distributions are not used
+// because their output differs between standard libraries.
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed) : state_(seed) {}
+  std::uint64_t next();
+  std::uint64_t below(std::uint64_t n);  // uniform in [0, n), n > 0
+ private:
+  std::uint64_t state_;
+};
+
+// An order of `categories` (indices of the items) in which no two consecutive items share a
+// category, when one exists: each step draws uniformly among the remaining items whose category
+// differs from the previous one and whose removal leaves a feasible remainder (a multiset with
+// largest count m and n items, following category p, can be ordered iff m <= ceil(n/2) and, when
+// n is odd and m = (n+1)/2, the largest category is not p). When no such order exists at all
+// (e.g. one category), a plain Fisher-Yates shuffle.
+std::vector<std::size_t> sequenceAvoidingRepeats(const std::vector<std::string>& categories,
+                                                 Rng& rng);
+
+}  // namespace gesturelab::study

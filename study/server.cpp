@@ -1,0 +1,929 @@
+#include "study/server.h"
+
+#include <fcntl.h>
+#include <httplib.h>
+#include <openssl/crypto.h>
+#include <openssl/evp.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/random.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <sstream>
+#include <thread>
+
+#include "study/error.h"
+#include "study/manifest.h"
+#include "study/randomise.h"
+#include "study/runner_db.h"
+#include "study/store.h"
+
+namespace gesturelab::study {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr std::array<const char*, 6> kDims = {"oac", "spc", "tmp", "flt", "pwr", "rep"};
+
+std::int64_t nowMs() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+// ISO 8601 UTC with milliseconds (formats.md section 14's timestamps).
+std::string isoMs(std::int64_t ms) {
+  const std::time_t s = static_cast<std::time_t>(ms / 1000);
+  std::tm tm{};
+  gmtime_r(&s, &tm);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900,
+                tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec,
+                static_cast<int>(ms % 1000));
+  return buf;
+}
+
+bool contains(std::initializer_list<const char*> set, const std::string& v) {
+  return std::any_of(set.begin(), set.end(), [&](const char* s) { return v == s; });
+}
+template <std::size_t N>
+bool contains(const std::array<const char*, N>& set, const std::string& v) {
+  return std::any_of(set.begin(), set.end(), [&](const char* s) { return v == s; });
+}
+
+// Printable text of at most `max` bytes, no control characters (UTF-8 passes through).
+bool plainText(const std::string& v, std::size_t max) {
+  if (v.size() > max) return false;
+  return std::none_of(v.begin(), v.end(), [](char c) {
+    const auto u = static_cast<unsigned char>(c);
+    return u < 0x20 || u == 0x7f;
+  });
+}
+
+std::string htmlEscape(const std::string& v) {
+  std::string out;
+  for (const char c : v) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string percentEncode(const std::string& v) {
+  static constexpr char kHex[] = "0123456789ABCDEF";
+  std::string out;
+  for (const char c : v) {
+    const auto u = static_cast<unsigned char>(c);
+    if (std::isalnum(u) || c == '-' || c == '_' || c == '.' || c == '~') {
+      out += c;
+    } else {
+      out += '%';
+      out += kHex[u >> 4];
+      out += kHex[u & 15];
+    }
+  }
+  return out;
+}
+
+// The MIME types the runner serves, by extension; anything else is not served.
+const char* mimeType(const std::string& ext) {
+  static const std::map<std::string, const char*> kTypes = {
+      {".mp4", "video/mp4"},
+      {".png", "image/png"},
+      {".html", "text/html; charset=utf-8"},
+      {".js", "application/javascript; charset=utf-8"},
+      {".css", "text/css; charset=utf-8"},
+      {".json", "application/json; charset=utf-8"},
+      {".svg", "image/svg+xml"},
+      {".txt", "text/plain; charset=utf-8"}};
+  const auto it = kTypes.find(ext);
+  return it == kTypes.end() ? nullptr : it->second;
+}
+
+void sendJson(httplib::Response& res, int status, const json& body) {
+  res.status = status;
+  res.set_header("Cache-Control", "no-store");
+  res.set_content(body.dump(), "application/json; charset=utf-8");
+}
+
+void sendError(httplib::Response& res, int status, const std::string& code,
+               const std::string& message) {
+  sendJson(res, status, json{{"error", code}, {"message", message}});
+}
+
+// A file's bytes served by a content provider (so httplib applies Range to it: 206 and
+// Content-Range for a satisfiable range, 416 otherwise).
+void sendFile(const httplib::Request& req, httplib::Response& res, const std::string& path,
+              const char* mime, const char* cache_control) {
+  std::error_code ec;
+  const auto size = fs::file_size(path, ec);
+  if (ec) {
+    sendError(res, 404, "not_found", "no such file");
+    return;
+  }
+  // RFC 9110 section 14: a range set none of whose ranges overlaps the file is 416 with
+  // "Content-Range: bytes */SIZE" (httplib would drop the connection instead).
+  if (!req.ranges.empty()) {
+    const auto fileSize = static_cast<std::int64_t>(size);
+    const bool satisfiable = std::any_of(req.ranges.begin(), req.ranges.end(), [&](const auto& r) {
+      return r.first >= 0 ? r.first < fileSize : r.second > 0 && fileSize > 0;
+    });
+    if (!satisfiable) {
+      res.set_header("Content-Range", "bytes */" + std::to_string(size));
+      sendError(res, 416, "range_not_satisfiable", "the range lies outside the file");
+      return;
+    }
+  }
+  auto file = std::make_shared<std::ifstream>(path, std::ios::binary);
+  if (!*file) {
+    sendError(res, 404, "not_found", "cannot read the file");
+    return;
+  }
+  res.set_header("Cache-Control", cache_control);
+  res.set_header("Accept-Ranges", "bytes");
+  res.set_content_provider(static_cast<std::size_t>(size), mime,
+                           [file](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+                             char buf[64 * 1024];
+                             file->clear();
+                             file->seekg(static_cast<std::streamoff>(offset));
+                             const std::size_t n = std::min(length, sizeof buf);
+                             file->read(buf, static_cast<std::streamsize>(n));
+                             const auto got = static_cast<std::size_t>(file->gcount());
+                             if (got == 0) return false;
+                             return sink.write(buf, got);
+                           });
+}
+
+}  // namespace
+
+std::string randomHex(std::size_t bytes) {
+  std::vector<unsigned char> buf(bytes);
+  std::size_t got = 0;
+  while (got < bytes) {
+    const ssize_t n = ::getrandom(buf.data() + got, bytes - got, 0);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw StudyError("getrandom", std::strerror(errno));
+    }
+    got += static_cast<std::size_t>(n);
+  }
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  for (const unsigned char b : buf) {
+    out += kHex[b >> 4];
+    out += kHex[b & 15];
+  }
+  return out;
+}
+
+std::string sha256Hex(const std::string& text) {
+  unsigned char md[EVP_MAX_MD_SIZE];
+  unsigned int len = 0;
+  if (EVP_Digest(text.data(), text.size(), md, &len, EVP_sha256(), nullptr) != 1)
+    throw StudyError("sha256", "EVP_Digest failed");
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  for (unsigned int i = 0; i < len; ++i) {
+    out += kHex[md[i] >> 4];
+    out += kHex[md[i] & 15];
+  }
+  return out;
+}
+
+struct StudyServer::Impl {
+  ServerOptions opt;
+  StimulusSet set;
+  StudyDesign design;
+  std::string admin_token;
+  std::string admin_sha;
+  std::string web_dir;  // canonical, or empty
+
+  struct TrialState {
+    TrialRow row;
+    std::vector<bool> ended;
+    std::int64_t plays = 0;
+    std::optional<std::int64_t> opened_ms;  // when every clip had ended once
+    std::optional<ResponseRow> response;
+  };
+  struct Participant {
+    ParticipantRow row;
+    SessionRow session;
+    std::vector<TrialState> trials;
+    bool questionnaire = false;
+
+    std::size_t current() const {
+      std::size_t i = 0;
+      while (i < trials.size() && trials[i].response) ++i;
+      return i;
+    }
+  };
+
+  std::mutex mu;  // guards everything below and both database connections
+  std::optional<Store> store;
+  std::optional<RunnerDb> rdb;
+  std::map<std::string, Participant> participants;  // by id
+  std::map<std::string, std::string> by_token;      // token SHA-256 -> participant id
+  std::vector<int> list_counts;
+
+  std::mutex rate_mu;
+  struct Bucket {
+    double tokens = 0;
+    std::chrono::steady_clock::time_point last;
+  };
+  std::map<std::string, Bucket> buckets;
+
+  std::mutex log_mu;
+  httplib::Server http;
+  int port = 0;
+
+  explicit Impl(ServerOptions o) : opt(std::move(o)) {
+    set = loadStimulusSet(opt.stimuli_dir);
+    design = defaultDesign(set, opt.lists);
+    list_counts.assign(static_cast<std::size_t>(design.lists), 0);
+    if (!opt.web_dir.empty()) {
+      std::error_code ec;
+      web_dir = fs::canonical(opt.web_dir, ec).string();
+      if (ec || !fs::is_regular_file(fs::path(web_dir) / "index.html"))
+        throw StudyError(opt.web_dir, "not a directory of participant pages (no index.html)");
+    }
+    admin_token = opt.admin_token.empty() ? randomHex(16) : opt.admin_token;
+    admin_sha = sha256Hex(admin_token);
+    openDatabase();
+    routes();
+    port = opt.port == 0 ? http.bind_to_any_port(opt.host)
+                         : (http.bind_to_port(opt.host, opt.port) ? opt.port : -1);
+    if (port < 0)
+      throw StudyError(opt.host + ":" + std::to_string(opt.port), "cannot bind the address");
+  }
+
+  void openDatabase() {
+    std::error_code ec;
+    store.emplace(fs::exists(opt.db_path, ec) ? Store::open(opt.db_path)
+                                              : Store::create(opt.db_path));
+    rdb.emplace(RunnerDb::open(opt.db_path));
+    // The stimuli table lists the set's entries; the trials must refer only to them.
+    const std::set<std::string> known = rdb->stimulusIds();
+    for (const TrialRow& t : rdb->trials())
+      for (const std::string& id : t.stimulus_ids)
+        if (set.by_id.count(id) == 0)
+          throw StudyError(opt.db_path, "trial " + std::to_string(t.idx) + " of participant '" +
+                                            t.participant_id + "' shows '" + id +
+                                            "', which the stimulus set " + set.dir + " lacks");
+    store->transaction([&] {
+      for (const SetEntry& e : set.entries) {
+        if (known.count(e.id) != 0) continue;
+        StimulusRow r;
+        r.id = e.id;
+        r.kind = e.composite ? "composite" : "clip";
+        r.utterance = e.utterance;
+        r.role = e.role;
+        r.dimension = e.dimension;
+        r.direction = e.direction;
+        r.intent = e.intent;
+        r.members = e.members;
+        store->addStimulus(r);
+      }
+    });
+    recover();
+  }
+
+  // Rebuilds the participants' progress from the database.
+  void recover() {
+    std::map<std::string, ParticipantRow> prows;
+    for (ParticipantRow& p : rdb->participants()) prows[p.id] = std::move(p);
+    for (SessionRow& s : rdb->sessions()) {
+      Participant& p = participants[s.participant_id];
+      p.row = prows[s.participant_id];
+      by_token[s.token_sha256] = s.participant_id;
+      if (s.list >= 0 && s.list < static_cast<std::int64_t>(list_counts.size()))
+        ++list_counts[static_cast<std::size_t>(s.list)];
+      p.session = std::move(s);
+    }
+    // Participants without a session row (a crash between the two commits of a new session)
+    // hold no token: nobody can continue them, and they count for no list.
+    for (TrialRow& t : rdb->trials()) {
+      const auto it = participants.find(t.participant_id);
+      if (it == participants.end()) continue;
+      TrialState ts;
+      ts.ended.assign(t.stimulus_ids.size(), false);
+      ts.row = std::move(t);
+      it->second.trials.push_back(std::move(ts));
+    }
+    for (ResponseRow& r : rdb->responses()) {
+      const auto it = participants.find(r.participant_id);
+      if (it == participants.end() ||
+          r.trial_idx >= static_cast<std::int64_t>(it->second.trials.size()))
+        continue;
+      it->second.trials[static_cast<std::size_t>(r.trial_idx)].response = std::move(r);
+    }
+    for (const EventRow& e : rdb->events()) {
+      const auto it = participants.find(e.participant_id);
+      if (it == participants.end()) continue;
+      if (e.trial_idx < 0 || e.trial_idx >= static_cast<std::int64_t>(it->second.trials.size()))
+        continue;
+      applyEvent(it->second.trials[static_cast<std::size_t>(e.trial_idx)], e);
+    }
+    for (const std::string& id : rdb->questionnaireParticipants()) {
+      const auto it = participants.find(id);
+      if (it != participants.end()) it->second.questionnaire = true;
+    }
+  }
+
+  static void applyEvent(TrialState& t, const EventRow& e) {
+    if (e.position < 0 || e.position >= static_cast<std::int64_t>(t.ended.size())) return;
+    if (e.type == "play") ++t.plays;
+    if (e.type == "ended") {
+      t.ended[static_cast<std::size_t>(e.position)] = true;
+      if (!t.opened_ms && std::all_of(t.ended.begin(), t.ended.end(), [](bool b) { return b; }))
+        t.opened_ms = e.received_ms;
+    }
+  }
+
+  void log(const httplib::Request& req, const httplib::Response& res) {
+    if (opt.log == nullptr) return;
+    // The path only: query strings can hold tokens.
+    const std::string line = isoMs(nowMs()) + " " + req.remote_addr + " " + req.method + " " +
+                             req.path + " " + std::to_string(res.status) + "\n";
+    std::lock_guard<std::mutex> lock(log_mu);
+    *opt.log << line << std::flush;
+  }
+
+  // Token bucket per client address (kRateBurstSeconds of the rate, refilled continuously).
+  bool allow(const std::string& client) {
+    if (opt.rate_limit <= 0) return true;
+    const auto now = std::chrono::steady_clock::now();
+    const double capacity = opt.rate_limit * kRateBurstSeconds;
+    std::lock_guard<std::mutex> lock(rate_mu);
+    if (buckets.size() > kMaxTrackedClients) buckets.clear();
+    auto [it, fresh] = buckets.try_emplace(client, Bucket{capacity, now});
+    Bucket& b = it->second;
+    if (!fresh) {
+      const double dt = std::chrono::duration<double>(now - b.last).count();
+      b.tokens = std::min(capacity, b.tokens + dt * opt.rate_limit);
+      b.last = now;
+    }
+    if (b.tokens < 1) return false;
+    b.tokens -= 1;
+    return true;
+  }
+
+  // The participant whose session token the request carries (Authorization: Bearer), or null
+  // after sending 401. Caller holds mu.
+  Participant* participantOf(const httplib::Request& req, httplib::Response& res) {
+    const std::string auth = req.get_header_value("Authorization");
+    static const std::string kBearer = "Bearer ";
+    if (auth.rfind(kBearer, 0) != 0) {
+      sendError(res, 401, "no_session", "send the session token as 'Authorization: Bearer TOKEN'");
+      return nullptr;
+    }
+    const auto it = by_token.find(sha256Hex(auth.substr(kBearer.size())));
+    if (it == by_token.end()) {
+      sendError(res, 401, "unknown_session", "no session has this token");
+      return nullptr;
+    }
+    return &participants.at(it->second);
+  }
+
+  // Whether the request carries the admin token; sends 401 (none) or 403 (a wrong one).
+  bool admin(const httplib::Request& req, httplib::Response& res) {
+    std::string given;
+    const std::string auth = req.get_header_value("Authorization");
+    if (auth.rfind("Bearer ", 0) == 0) {
+      given = auth.substr(7);
+    } else if (req.has_param("token")) {
+      given = req.get_param_value("token");
+    } else {
+      res.set_header("WWW-Authenticate", "Bearer");
+      sendError(res, 401, "no_token", "the admin pages need the admin token");
+      return false;
+    }
+    // Both sides hashed first: equal lengths, and CRYPTO_memcmp's time does not depend on
+    // where they differ.
+    const std::string a = sha256Hex(given);
+    if (CRYPTO_memcmp(a.data(), admin_sha.data(), a.size()) != 0) {
+      sendError(res, 403, "wrong_token", "the admin token is wrong");
+      return false;
+    }
+    return true;
+  }
+
+  std::optional<json> body(const httplib::Request& req, httplib::Response& res) {
+    json j = json::parse(req.body, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) {
+      sendError(res, 400, "malformed_json", "the body must be one JSON object");
+      return std::nullopt;
+    }
+    return j;
+  }
+
+  static json answerJson(const ResponseRow& r) {
+    json a{{"trial", r.trial_idx}, {"answered_at", r.answered_at}};
+    if (r.dimension) a["dimension"] = *r.dimension;
+    if (r.direction) a["direction"] = *r.direction;
+    if (r.ranking) a["ranking"] = *r.ranking;
+    return a;
+  }
+
+  json doneJson(const Participant& p) const {
+    json j{{"done", true}, {"count", p.trials.size()}, {"questionnaire", p.questionnaire}};
+    if (!opt.completion_code.empty()) {
+      j["completion_code"] = opt.completion_code;
+      std::string url = opt.redirect;
+      const auto at = url.find("CODE");
+      if (at != std::string::npos) url.replace(at, 4, percentEncode(opt.completion_code));
+      j["redirect"] = url;
+    }
+    return j;
+  }
+
+  json trialJson(const Participant& p) const {
+    const std::size_t i = p.current();
+    if (i == p.trials.size()) return doneJson(p);
+    const TrialState& t = p.trials[i];
+    json clips = json::array();
+    for (std::size_t k = 0; k < t.row.stimulus_ids.size(); ++k) {
+      const SetEntry& e = set.entry(t.row.stimulus_ids[k]);
+      clips.push_back({{"position", k},
+                       {"url", "/media/" + e.sha256 + fs::path(e.path).extension().string()},
+                       {"duration", e.duration},
+                       {"ended", static_cast<bool>(t.ended[k])}});
+    }
+    std::size_t practice = 0;
+    for (const TrialState& s : p.trials) practice += s.row.kind == "practice" ? 1 : 0;
+    json j{{"done", false},
+           {"index", i},
+           {"count", p.trials.size()},
+           {"practice_count", practice},
+           {"kind", t.row.kind},
+           {"clips", clips},
+           {"answerable", static_cast<bool>(t.opened_ms)}};
+    if (t.row.intent) j["intent"] = *t.row.intent;
+    return j;
+  }
+
+  void routes() {
+    http.new_task_queue = [] { return new httplib::ThreadPool(kWorkerThreads); };
+    http.set_payload_max_length(kMaxBodyBytes);
+    http.set_read_timeout(kReadTimeoutS, 0);
+    http.set_keep_alive_timeout(kKeepAliveTimeoutS);
+    http.set_logger(
+        [this](const httplib::Request& req, const httplib::Response& res) { log(req, res); });
+    http.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+      if (allow(req.remote_addr)) return httplib::Server::HandlerResponse::Unhandled;
+      res.set_header("Retry-After", "1");
+      sendError(res, 429, "rate_limited", "too many requests from this address; wait a second");
+      return httplib::Server::HandlerResponse::Handled;
+    });
+    // Errors httplib raises itself (404 for no route, 413, 400 for a bad request line) get the
+    // same JSON body as the handlers' own errors.
+    http.set_error_handler(
+        httplib::Server::HandlerWithResponse([](const httplib::Request&, httplib::Response& res) {
+          if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+          const std::string code = res.status == 404   ? "not_found"
+                                   : res.status == 413 ? "too_large"
+                                                       : "bad_request";
+          sendError(res, res.status, code, "HTTP " + std::to_string(res.status));
+          return httplib::Server::HandlerResponse::Handled;
+        }));
+    http.set_exception_handler(
+        [](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
+          std::string what = "internal error";
+          try {
+            std::rethrow_exception(ep);
+          } catch (const std::exception& e) {
+            what = e.what();
+          } catch (...) {
+          }
+          sendError(res, 500, "internal", what);
+        });
+
+    http.Get("/", [this](const httplib::Request& req, httplib::Response& res) {
+      if (web_dir.empty()) return sendError(res, 404, "not_found", "no participant pages");
+      sendFile(req, res, web_dir + "/index.html", mimeType(".html"), "no-cache");
+    });
+    // Static assets: one file name (or vendor/NAME) of the page directory, nothing else; the
+    // resolved path must still lie inside it (no symlink out).
+    http.Get(R"(/static/((?:vendor/)?[A-Za-z0-9_][A-Za-z0-9_.-]*))",
+             [this](const httplib::Request& req, httplib::Response& res) {
+               const std::string name = req.matches[1];
+               const char* mime = mimeType(fs::path(name).extension().string());
+               std::error_code ec;
+               const std::string full = fs::canonical(fs::path(web_dir) / name, ec).string();
+               if (web_dir.empty() || mime == nullptr || ec || full.rfind(web_dir + "/", 0) != 0 ||
+                   !fs::is_regular_file(full))
+                 return sendError(res, 404, "not_found", "no such asset");
+               sendFile(req, res, full, mime, "no-cache");
+             });
+    // Stimulus files by their content's SHA-256 (the manifest's): the URL reveals nothing of
+    // the condition and never changes for the same bytes, so it may be cached for a year.
+    http.Get(R"(/media/([0-9a-f]{64})(\.[a-z0-9]+))",
+             [this](const httplib::Request& req, httplib::Response& res) {
+               const auto it = set.by_sha256.find(req.matches[1]);
+               if (it == set.by_sha256.end())
+                 return sendError(res, 404, "not_found", "no such stimulus");
+               const SetEntry& e = set.entries[it->second];
+               const std::string ext = fs::path(e.path).extension().string();
+               const char* mime = mimeType(ext);
+               if (ext != std::string(req.matches[2]) || mime == nullptr)
+                 return sendError(res, 404, "not_found", "no such stimulus");
+               sendFile(req, res, e.resolved, mime, "public, max-age=31536000, immutable");
+             });
+
+    http.Post("/api/session", [this](const httplib::Request& req, httplib::Response& res) {
+      createSession(req, res);
+    });
+    http.Get("/api/trial", [this](const httplib::Request& req, httplib::Response& res) {
+      std::lock_guard<std::mutex> lock(mu);
+      if (Participant* p = participantOf(req, res)) sendJson(res, 200, trialJson(*p));
+    });
+    http.Post("/api/event",
+              [this](const httplib::Request& req, httplib::Response& res) { postEvent(req, res); });
+    http.Post("/api/answer", [this](const httplib::Request& req, httplib::Response& res) {
+      postAnswer(req, res);
+    });
+    http.Post("/api/questionnaire", [this](const httplib::Request& req, httplib::Response& res) {
+      postQuestionnaire(req, res);
+    });
+
+    http.Get("/admin", [this](const httplib::Request& req, httplib::Response& res) {
+      if (!admin(req, res)) return;
+      std::lock_guard<std::mutex> lock(mu);
+      res.set_header("Cache-Control", "no-store");
+      res.set_content(adminHtml(req), "text/html; charset=utf-8");
+    });
+    http.Get("/admin/progress", [this](const httplib::Request& req, httplib::Response& res) {
+      if (!admin(req, res)) return;
+      std::lock_guard<std::mutex> lock(mu);
+      sendJson(res, 200, progressJson());
+    });
+    http.Get("/admin/export.csv", [this](const httplib::Request& req, httplib::Response& res) {
+      if (!admin(req, res)) return;
+      std::lock_guard<std::mutex> lock(mu);
+      res.set_header("Cache-Control", "no-store");
+      res.set_header("Content-Disposition", "attachment; filename=\"responses.csv\"");
+      res.set_content(rdb->exportCsv(), "text/csv; charset=utf-8");
+    });
+  }
+
+  void createSession(const httplib::Request& req, httplib::Response& res) {
+    std::optional<std::string> ids[3];
+    const char* names[3] = {"PROLIFIC_PID", "STUDY_ID", "SESSION_ID"};
+    for (int k = 0; k < 3; ++k) {
+      if (!req.has_param(names[k])) continue;
+      const std::string v = req.get_param_value(names[k]);
+      if (!plainText(v, kMaxFieldChars))
+        return sendError(res, 400, "bad_field",
+                         std::string(names[k]) + ": at most " + std::to_string(kMaxFieldChars) +
+                             " characters, no control characters");
+      ids[k] = v;
+    }
+    std::lock_guard<std::mutex> lock(mu);
+    std::string id;
+    do {
+      id = "p-" + randomHex(8);
+    } while (participants.count(id) != 0);
+    const std::string token = randomHex(32);
+    const std::uint64_t seed = std::stoull(randomHex(8), nullptr, 16) & 0x7fffffffffffffffULL;
+    const int list = leastFilledList(list_counts);
+    const std::vector<PlannedTrial> plan = planTrials(design, list, seed);
+    const std::int64_t now = nowMs();
+    Participant p;
+    p.row = {id, ids[0], static_cast<std::int64_t>(seed), isoMs(now), std::nullopt};
+    p.session = {sha256Hex(token), id, list, ids[0], ids[1], ids[2], isoMs(now)};
+    for (std::size_t i = 0; i < plan.size(); ++i) {
+      TrialState t;
+      t.row = {id,
+               static_cast<std::int64_t>(i),
+               plan[i].kind,
+               plan[i].stimulus_ids,
+               plan[i].correct_dimension,
+               plan[i].correct_direction,
+               plan[i].intent};
+      t.ended.assign(plan[i].stimulus_ids.size(), false);
+      p.trials.push_back(std::move(t));
+    }
+    store->transaction([&] {
+      store->addParticipant(p.row);
+      for (const TrialState& t : p.trials) store->addTrial(t.row);
+    });
+    rdb->addSession(p.session);
+    by_token[p.session.token_sha256] = id;
+    ++list_counts[static_cast<std::size_t>(list)];
+    const std::size_t count = p.trials.size();
+    participants[id] = std::move(p);
+    sendJson(res, 201, json{{"token", token}, {"participant", id}, {"count", count}});
+  }
+
+  // The trial named by body["trial"], which must be the participant's current one; sends the
+  // error otherwise. Caller holds mu.
+  TrialState* currentTrial(Participant& p, const json& b, httplib::Response& res,
+                           bool answered_is_conflict) {
+    if (!b.contains("trial") || !b["trial"].is_number_integer())
+      return sendError(res, 400, "bad_field", "trial: missing or not an integer"), nullptr;
+    const auto idx = b["trial"].get<std::int64_t>();
+    if (idx < 0 || idx >= static_cast<std::int64_t>(p.trials.size()))
+      return sendError(res, 400, "out_of_range",
+                       "trial: " + std::to_string(idx) + " is outside 0.." +
+                           std::to_string(p.trials.size() - 1)),
+             nullptr;
+    TrialState& t = p.trials[static_cast<std::size_t>(idx)];
+    if (t.response && answered_is_conflict) {
+      sendJson(res, 409,
+               json{{"error", "already_answered"},
+                    {"message", "this trial's answer is recorded already; it was not changed"},
+                    {"answer", answerJson(*t.response)}});
+      return nullptr;
+    }
+    if (static_cast<std::size_t>(idx) != p.current())
+      return sendError(res, 409, "not_current_trial",
+                       "trial " + std::to_string(idx) + " is not the current trial (" +
+                           std::to_string(p.current()) + ")"),
+             nullptr;
+    return &t;
+  }
+
+  void postEvent(const httplib::Request& req, httplib::Response& res) {
+    const std::optional<json> b = body(req, res);
+    std::lock_guard<std::mutex> lock(mu);
+    Participant* p = participantOf(req, res);
+    if (p == nullptr || !b) return;
+    TrialState* t = currentTrial(*p, *b, res, true);
+    if (t == nullptr) return;
+    if (!b->contains("position") || !(*b)["position"].is_number_integer())
+      return sendError(res, 400, "bad_field", "position: missing or not an integer");
+    const auto pos = (*b)["position"].get<std::int64_t>();
+    if (pos < 0 || pos >= static_cast<std::int64_t>(t->ended.size()))
+      return sendError(res, 400, "out_of_range",
+                       "position: outside 0.." + std::to_string(t->ended.size() - 1));
+    if (!b->contains("type") || !(*b)["type"].is_string() ||
+        !contains(kEventTypes, (*b)["type"].get<std::string>()))
+      return sendError(res, 400, "out_of_range",
+                       "type: one of play, pause, seek, ended, stall, error, no_play");
+    EventRow e;
+    e.participant_id = p->row.id;
+    e.trial_idx = t->row.idx;
+    e.position = pos;
+    e.stimulus_id = t->row.stimulus_ids[static_cast<std::size_t>(pos)];
+    e.type = (*b)["type"].get<std::string>();
+    if (b->contains("media_time")) {
+      if (!(*b)["media_time"].is_number() || (*b)["media_time"].get<double>() < 0)
+        return sendError(res, 400, "bad_field", "media_time: not a number of seconds >= 0");
+      e.media_time = (*b)["media_time"].get<double>();
+    }
+    if (b->contains("detail")) {
+      if (!(*b)["detail"].is_string() ||
+          !plainText((*b)["detail"].get<std::string>(), kMaxDetailChars))
+        return sendError(res, 400, "bad_field",
+                         "detail: a string of at most " + std::to_string(kMaxDetailChars) +
+                             " characters, no control characters");
+      e.detail = (*b)["detail"].get<std::string>();
+    }
+    e.received_ms = nowMs();
+    e.received_at = isoMs(e.received_ms);
+    rdb->addEvent(e);
+    applyEvent(*t, e);
+    sendJson(res, 200, json{{"recorded", true}, {"answerable", static_cast<bool>(t->opened_ms)}});
+  }
+
+  void postAnswer(const httplib::Request& req, httplib::Response& res) {
+    const std::optional<json> b = body(req, res);
+    std::lock_guard<std::mutex> lock(mu);
+    Participant* p = participantOf(req, res);
+    if (p == nullptr || !b) return;
+    TrialState* t = currentTrial(*p, *b, res, true);
+    if (t == nullptr) return;
+    if (!t->opened_ms)
+      return sendError(res, 409, "clips_not_played",
+                       "every clip of the trial must have played to its end once");
+    ResponseRow r;
+    r.participant_id = p->row.id;
+    r.trial_idx = t->row.idx;
+    if (t->row.kind == "ranking") {
+      const auto it = b->find("order");
+      std::vector<std::int64_t> order;
+      if (it != b->end() && it->is_array())
+        for (const json& v : *it)
+          order.push_back(v.is_number_integer() ? v.get<std::int64_t>() : -1);
+      std::vector<std::int64_t> sorted = order;
+      std::sort(sorted.begin(), sorted.end());
+      const std::size_t n = t->row.stimulus_ids.size();
+      bool ok = sorted.size() == n;
+      for (std::size_t k = 0; ok && k < n; ++k) ok = sorted[k] == static_cast<std::int64_t>(k);
+      if (!ok)
+        return sendError(res, 400, "out_of_range",
+                         "order: the clip positions 0.." + std::to_string(n - 1) +
+                             ", each once, most appropriate first");
+      std::vector<std::string> roles;
+      for (const std::int64_t k : order)
+        roles.push_back(*set.entry(t->row.stimulus_ids[static_cast<std::size_t>(k)]).role);
+      r.ranking = roles;
+    } else {
+      const auto dim = b->find("dimension");
+      const auto dir = b->find("direction");
+      if (dim == b->end() || !dim->is_string() || !contains(kDims, dim->get<std::string>()))
+        return sendError(res, 400, "out_of_range",
+                         "dimension: one of oac, spc, tmp, flt, pwr, rep");
+      if (dir == b->end() || !dir->is_string() ||
+          !contains({"increase", "decrease"}, dir->get<std::string>()))
+        return sendError(res, 400, "out_of_range", "direction: increase or decrease");
+      r.dimension = dim->get<std::string>();
+      r.direction = dir->get<std::string>();
+    }
+    const std::int64_t now = nowMs();
+    r.answered_at = isoMs(now);
+    r.rt_ms = std::max<std::int64_t>(0, now - *t->opened_ms);
+    r.plays = t->plays;
+    const bool last = static_cast<std::size_t>(t->row.idx) + 1 == p->trials.size();
+    const std::string completed = r.answered_at;
+    // Committed (synchronous=FULL) before anything is acknowledged; the last answer and the
+    // participant's completion in one transaction.
+    store->transaction([&] {
+      store->addResponse(r);
+      if (last) store->setCompleted(p->row.id, completed);
+    });
+    t->response = r;
+    if (last) p->row.completed_at = completed;
+    json out{{"recorded", true}};
+    out["next"] = trialJson(*p);
+    sendJson(res, 200, out);
+  }
+
+  void postQuestionnaire(const httplib::Request& req, httplib::Response& res) {
+    const std::optional<json> b = body(req, res);
+    std::lock_guard<std::mutex> lock(mu);
+    Participant* p = participantOf(req, res);
+    if (p == nullptr || !b) return;
+    if (p->current() != p->trials.size())
+      return sendError(res, 409, "not_finished", "the questionnaire comes after the last trial");
+    QuestionnaireRow q;
+    q.participant_id = p->row.id;
+    // The answer sets (docs/study-runner.md, "Questionnaire"); every question may be skipped.
+    const std::pair<const char*, std::vector<std::string>> questions[] = {
+        {"age_range", {"18-24", "25-34", "35-44", "45-54", "55-64", "65+", "no_answer"}},
+        {"gender", {"woman", "man", "non_binary", "self_described", "no_answer"}},
+        {"agent_experience", {"none", "some", "regular", "expert", "no_answer"}}};
+    std::optional<std::string>* fields[] = {&q.age_range, &q.gender, &q.agent_experience};
+    for (int k = 0; k < 3; ++k) {
+      const auto it = b->find(questions[k].first);
+      if (it == b->end() || it->is_null()) continue;
+      const auto& allowed = questions[k].second;
+      if (!it->is_string() ||
+          std::find(allowed.begin(), allowed.end(), it->get<std::string>()) == allowed.end())
+        return sendError(res, 400, "out_of_range",
+                         std::string(questions[k].first) + ": not one of the listed answers");
+      *fields[k] = it->get<std::string>();
+    }
+    q.answered_at = isoMs(nowMs());
+    if (p->questionnaire || !rdb->addQuestionnaire(q))
+      return sendError(res, 409, "already_answered", "the questionnaire is recorded already");
+    p->questionnaire = true;
+    sendJson(res, 200, json{{"recorded", true}, {"next", doneJson(*p)}});
+  }
+
+  json progressJson() const {
+    json ps = json::array();
+    int completed = 0;
+    std::vector<int> done_per_list(list_counts.size(), 0);
+    for (const auto& [id, p] : participants) {
+      std::size_t answered = 0;
+      std::string last;
+      for (const TrialState& t : p.trials)
+        if (t.response) {
+          ++answered;
+          last = std::max(last, t.response->answered_at);
+        }
+      const bool done = p.row.completed_at.has_value();
+      completed += done ? 1 : 0;
+      if (done) ++done_per_list[static_cast<std::size_t>(p.session.list)];
+      ps.push_back({{"id", id},
+                    {"external_id", p.row.external_id ? json(*p.row.external_id) : json(nullptr)},
+                    {"list", p.session.list},
+                    {"created_at", p.row.created_at},
+                    {"answered", answered},
+                    {"trials", p.trials.size()},
+                    {"last_answer_at", last.empty() ? json(nullptr) : json(last)},
+                    {"completed_at", done ? json(*p.row.completed_at) : json(nullptr)}});
+    }
+    json lists = json::array();
+    for (std::size_t l = 0; l < list_counts.size(); ++l)
+      lists.push_back(
+          {{"list", l}, {"participants", list_counts[l]}, {"completed", done_per_list[l]}});
+    return json{{"participants", ps},
+                {"lists", lists},
+                {"total", participants.size()},
+                {"completed", completed}};
+  }
+
+  std::string adminHtml(const httplib::Request& req) const {
+    const json pr = progressJson();
+    std::ostringstream h;
+    const std::string tq =
+        req.has_param("token") ? "?token=" + percentEncode(req.get_param_value("token")) : "";
+    h << "<!doctype html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>Study "
+         "progress</title><style>body{font-family:sans-serif;margin:2em}table{border-collapse:"
+         "collapse}td,th{border:1px solid #999;padding:.2em .6em;text-align:left}</style></head>"
+         "<body><h1>Study progress</h1>";
+    h << "<p>" << pr["completed"].get<int>() << " of " << pr["total"].get<std::size_t>()
+      << " participants completed. <a href=\"/admin/export.csv" << tq
+      << "\">CSV export (one row per response)</a></p>";
+    h << "<h2>Lists</h2><table><tr><th>list</th><th>participants</th><th>completed</th></tr>";
+    for (const json& l : pr["lists"])
+      h << "<tr><td>" << l["list"] << "</td><td>" << l["participants"] << "</td><td>"
+        << l["completed"] << "</td></tr>";
+    h << "</table><h2>Participants</h2><table><tr><th>id</th><th>external id</th><th>list</th>"
+         "<th>started</th><th>answered</th><th>last answer</th><th>completed</th></tr>";
+    for (const json& p : pr["participants"]) {
+      const auto str = [](const json& v) {
+        return v.is_null() ? std::string() : v.get<std::string>();
+      };
+      h << "<tr><td>" << htmlEscape(str(p["id"])) << "</td><td>"
+        << htmlEscape(str(p["external_id"])) << "</td><td>" << p["list"] << "</td><td>"
+        << htmlEscape(str(p["created_at"])) << "</td><td>" << p["answered"] << " / " << p["trials"]
+        << "</td><td>" << htmlEscape(str(p["last_answer_at"])) << "</td><td>"
+        << htmlEscape(str(p["completed_at"])) << "</td></tr>";
+    }
+    h << "</table></body></html>\n";
+    return h.str();
+  }
+};
+
+StudyServer::StudyServer(ServerOptions options)
+    : impl_(std::make_unique<Impl>(std::move(options))) {}
+StudyServer::~StudyServer() = default;
+int StudyServer::port() const { return impl_->port; }
+const std::string& StudyServer::adminToken() const { return impl_->admin_token; }
+std::size_t StudyServer::participantCount() const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  return impl_->participants.size();
+}
+bool StudyServer::run() { return impl_->http.listen_after_bind(); }
+void StudyServer::stop() { impl_->http.stop(); }
+
+namespace {
+int g_signal_pipe = -1;
+extern "C" void onSignal(int) {
+  if (g_signal_pipe >= 0) {
+    const char byte = 1;
+    [[maybe_unused]] const ssize_t n = ::write(g_signal_pipe, &byte, 1);
+  }
+}
+}  // namespace
+
+bool runUntilSignal(StudyServer& server) {
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC | O_NONBLOCK) != 0) throw StudyError("pipe", std::strerror(errno));
+  g_signal_pipe = fds[1];
+  struct sigaction sa {
+  }, old_int{}, old_term{};
+  sa.sa_handler = onSignal;
+  sigemptyset(&sa.sa_mask);
+  ::sigaction(SIGINT, &sa, &old_int);
+  ::sigaction(SIGTERM, &sa, &old_term);
+  std::thread watcher([&server, rd = fds[0]] {
+    pollfd pfd{rd, POLLIN, 0};
+    while (::poll(&pfd, 1, -1) < 0 && errno == EINTR) {
+    }
+    server.stop();
+  });
+  const bool ok = server.run();
+  onSignal(0);  // wakes the watcher when run() ended for another reason
+  watcher.join();
+  ::sigaction(SIGINT, &old_int, nullptr);
+  ::sigaction(SIGTERM, &old_term, nullptr);
+  g_signal_pipe = -1;
+  ::close(fds[0]);
+  ::close(fds[1]);
+  return ok;
+}
+
+}  // namespace gesturelab::study

@@ -1,0 +1,561 @@
+// The study runner's HTTP API on an ephemeral loopback port over a temporary database: a whole
+// session, every refusal (a 4xx with the database unchanged), media with Range, static assets
+// and path traversal, the admin token, resuming after a restart, the rate limit, and a kill -9
+// of the server during a load of answers.
+#include "study/server.h"
+
+#include <gtest/gtest.h>
+#include <httplib.h>
+#include <signal.h>
+#include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <filesystem>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "study/error.h"
+#include "study/study_set.h"
+#include "temp_dir.h"
+
+namespace gesturelab::study {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using testing::TempDir;
+
+// Every row of every table, as text (the "database unchanged" comparisons).
+std::string dump(const std::string& db_path) {
+  sqlite3* db = nullptr;
+  sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
+  std::string out;
+  for (const char* t : {"participants", "trials", "responses", "stimuli", "sessions",
+                        "playback_events", "questionnaire"}) {
+    sqlite3_stmt* s = nullptr;
+    const std::string sql = std::string("SELECT * FROM ") + t + " ORDER BY rowid";
+    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr) != SQLITE_OK) {
+      out += std::string(t) + ": missing\n";
+      continue;
+    }
+    while (sqlite3_step(s) == SQLITE_ROW) {
+      out += t;
+      for (int c = 0; c < sqlite3_column_count(s); ++c) {
+        const unsigned char* v = sqlite3_column_text(s, c);
+        out += "|" + (v ? std::string(reinterpret_cast<const char*>(v)) : "NULL");
+      }
+      out += "\n";
+    }
+    sqlite3_finalize(s);
+  }
+  sqlite3_close(db);
+  return out;
+}
+
+std::int64_t count(const std::string& db_path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
+  sqlite3_stmt* s = nullptr;
+  sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr);
+  std::int64_t n = -1;
+  if (s != nullptr && sqlite3_step(s) == SQLITE_ROW) n = sqlite3_column_int64(s, 0);
+  sqlite3_finalize(s);
+  sqlite3_close(db);
+  return n;
+}
+
+std::string integrity(const std::string& db_path) {
+  sqlite3* db = nullptr;
+  sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr);
+  sqlite3_stmt* s = nullptr;
+  sqlite3_prepare_v2(db, "PRAGMA integrity_check", -1, &s, nullptr);
+  std::string out = "no answer";
+  if (s != nullptr && sqlite3_step(s) == SQLITE_ROW)
+    out = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
+  sqlite3_finalize(s);
+  sqlite3_close(db);
+  return out;
+}
+
+// A server on its own thread for the test's lifetime.
+class Running {
+ public:
+  explicit Running(ServerOptions o) : server_(std::move(o)), thread_([this] { server_.run(); }) {
+    while (!client().Get("/api/trial")) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ~Running() {
+    server_.stop();
+    thread_.join();
+  }
+  httplib::Client client() const { return httplib::Client("127.0.0.1", server_.port()); }
+  StudyServer& server() { return server_; }
+
+ private:
+  StudyServer server_;
+  std::thread thread_;
+};
+
+struct Fixture {
+  TempDir dir{"gesturelab_study_api"};
+  json manifest;
+  std::string set_dir, db, web;
+
+  Fixture() {
+    set_dir = dir.file("set");
+    manifest = testing::writeSet(set_dir);
+    db = dir.file("study.sqlite");
+    web = dir.file("web");
+    fs::create_directories(fs::path(web) / "vendor");
+    std::ofstream(fs::path(web) / "index.html") << "<!doctype html><title>study</title>\n";
+    std::ofstream(fs::path(web) / "app.js") << "console.log('study');\n";
+    std::ofstream(fs::path(web) / "vendor" / "lib.js") << "// lib\n";
+    std::ofstream(dir.file("secret.txt")) << "outside the page directory\n";
+    fs::create_symlink(dir.file("secret.txt"), fs::path(web) / "leak.js");
+  }
+  ServerOptions options() const {
+    ServerOptions o;
+    o.stimuli_dir = set_dir;
+    o.db_path = db;
+    o.web_dir = web;
+    o.port = 0;
+    o.admin_token = "admin-secret";
+    o.completion_code = "C0DE42";
+    return o;
+  }
+};
+
+httplib::Headers bearer(const std::string& token) { return {{"Authorization", "Bearer " + token}}; }
+
+struct Session {
+  std::string token, participant;
+  int count = 0;
+};
+
+Session start(httplib::Client& c, const std::string& query = "") {
+  const auto r = c.Post(("/api/session" + query).c_str(), "", "application/json");
+  EXPECT_TRUE(r);
+  EXPECT_EQ(r->status, 201) << r->body;
+  const json j = json::parse(r->body);
+  return {j["token"], j["participant"], j["count"]};
+}
+
+json trial(httplib::Client& c, const Session& s) {
+  const auto r = c.Get("/api/trial", bearer(s.token));
+  EXPECT_EQ(r->status, 200) << r->body;
+  return json::parse(r->body);
+}
+
+int post(httplib::Client& c, const Session& s, const char* path, const json& body,
+         json* reply = nullptr) {
+  const auto r = c.Post(path, bearer(s.token), body.dump(), "application/json");
+  if (!r) return -1;
+  if (reply != nullptr) *reply = json::parse(r->body, nullptr, false);
+  return r->status;
+}
+
+void playAll(httplib::Client& c, const Session& s, const json& t) {
+  for (const json& clip : t["clips"]) {
+    ASSERT_EQ(post(c, s, "/api/event",
+                   {{"trial", t["index"]}, {"position", clip["position"]}, {"type", "play"}}),
+              200);
+    ASSERT_EQ(post(c, s, "/api/event",
+                   {{"trial", t["index"]},
+                    {"position", clip["position"]},
+                    {"type", "ended"},
+                    {"media_time", 2.0}}),
+              200);
+  }
+}
+
+json answerFor(const json& t) {
+  if (t["kind"] == "ranking") return {{"trial", t["index"]}, {"order", {3, 1, 0, 2}}};
+  return {{"trial", t["index"]}, {"dimension", "spc"}, {"direction", "increase"}};
+}
+
+TEST(StudyServer, WholeSessionRecordsEveryAnswerAndCompletes) {
+  Fixture f;
+  Running run(f.options());
+  httplib::Client c = run.client();
+  const Session s = start(
+      c, "?PROLIFIC_PID=x%27%29%3B%20DROP%20TABLE%20responses%3B%20--&STUDY_ID=st1&SESSION_ID=se1");
+  EXPECT_EQ(s.count, 1 + 12 + 4);  // practice, pairs, ranking groups
+  EXPECT_EQ(count(f.db, "SELECT count(*) FROM trials"), s.count);
+  json t = trial(c, s);
+  for (int i = 0; i < s.count; ++i) {
+    ASSERT_FALSE(t["done"]) << i;
+    ASSERT_EQ(t["index"], i);
+    EXPECT_EQ(t["kind"], i == 0 ? "practice" : i <= 12 ? "forced_choice" : "ranking");
+    EXPECT_FALSE(t["answerable"]);
+    playAll(c, s, t);
+    json reply;
+    ASSERT_EQ(post(c, s, "/api/answer", answerFor(t), &reply), 200) << reply.dump();
+    t = reply["next"];
+  }
+  EXPECT_TRUE(t["done"]);
+  EXPECT_EQ(t["completion_code"], "C0DE42");
+  EXPECT_EQ(t["redirect"], "https://app.prolific.com/submissions/complete?cc=C0DE42");
+  EXPECT_EQ(count(f.db, "SELECT count(*) FROM responses"), s.count);
+  EXPECT_EQ(count(f.db, "SELECT count(*) FROM participants WHERE completed_at IS NOT NULL"), 1);
+  EXPECT_EQ(count(f.db, "SELECT count(*) FROM participants WHERE external_id = '" +
+                            std::string("x''); DROP TABLE responses; --") + "'"),
+            1);
+  EXPECT_EQ(
+      count(f.db, "SELECT count(*) FROM sessions WHERE study_id = 'st1' AND session_id = 'se1'"),
+      1);
+  EXPECT_EQ(count(f.db,
+                  "SELECT count(*) FROM responses WHERE plays = (SELECT count(*) FROM "
+                  "trials t, json_each(t.stimulus_ids) WHERE t.idx = trial_idx)"),
+            s.count);
+  // Ranking answers are the roles of the positions given, most appropriate first.
+  EXPECT_EQ(count(f.db,
+                  "SELECT count(*) FROM responses r JOIN trials t ON t.idx = r.trial_idx "
+                  "WHERE t.kind = 'ranking' AND json_extract(r.ranking, '$[0]') = "
+                  "(SELECT role FROM stimuli WHERE id = json_extract(t.stimulus_ids, '$[3]'))"),
+            4);
+  // The questionnaire, once.
+  json reply;
+  EXPECT_EQ(
+      post(c, s, "/api/questionnaire", {{"age_range", "25-34"}, {"gender", "no_answer"}}, &reply),
+      200);
+  EXPECT_EQ(post(c, s, "/api/questionnaire", {{"age_range", "25-34"}}, &reply), 409);
+  EXPECT_EQ(count(f.db, "SELECT count(*) FROM questionnaire WHERE age_range = '25-34'"), 1);
+}
+
+TEST(StudyServer, RefusalsAre4xxAndChangeNothing) {
+  Fixture f;
+  Running run(f.options());
+  httplib::Client c = run.client();
+  const Session s = start(c);
+  const Session other = start(c);
+  const json t0 = trial(c, s);
+  const std::string before = dump(f.db);
+  const auto expect = [&](int status, const httplib::Result& r, const char* what) {
+    ASSERT_TRUE(r) << what;
+    EXPECT_EQ(r->status, status) << what << ": " << r->body;
+    const json j = json::parse(r->body, nullptr, false);
+    EXPECT_TRUE(j.is_object() && j.contains("error")) << what << ": " << r->body;
+    EXPECT_EQ(dump(f.db), before) << what;
+  };
+  const auto answer = [&](const std::string& token, const std::string& body) {
+    return c.Post("/api/answer", bearer(token), body, "application/json");
+  };
+  expect(409, answer(s.token, answerFor(t0).dump()), "answer before the clips were played");
+  expect(400, answer(s.token, "{\"trial\": 0, \"dimension\": "), "malformed JSON");
+  expect(400, answer(s.token, "[1, 2]"), "JSON that is not an object");
+  expect(401, c.Post("/api/answer", answerFor(t0).dump(), "application/json"), "no session token");
+  expect(401, answer(std::string(64, 'a'), answerFor(t0).dump()), "unknown session");
+  expect(401, c.Get("/api/trial", bearer(s.token + "x")), "a token with one character more");
+  expect(400,
+         c.Post("/api/event", bearer(s.token),
+                json{{"trial", 0}, {"position", 5}, {"type", "ended"}}.dump(), "application/json"),
+         "event for a position outside the trial");
+  expect(
+      400,
+      c.Post("/api/event", bearer(s.token),
+             json{{"trial", 0}, {"position", 0}, {"type", "ended'; DELETE FROM trials; --"}}.dump(),
+             "application/json"),
+      "SQL-looking event type");
+  expect(409,
+         c.Post("/api/event", bearer(s.token),
+                json{{"trial", 3}, {"position", 0}, {"type", "ended"}}.dump(), "application/json"),
+         "event for a later trial");
+  expect(400, c.Post("/api/session?PROLIFIC_PID=" + std::string(300, 'p'), "", "application/json"),
+         "an over-long PROLIFIC_PID");
+  expect(413,
+         c.Post("/api/event", bearer(s.token), std::string(kMaxBodyBytes + 1, ' '),
+                "application/json"),
+         "an oversized body");
+  // Both clips ended: now only the answer's values can be wrong.
+  playAll(c, s, t0);
+  const std::string played = dump(f.db);
+  const auto expect2 = [&](int status, const json& body, const char* what) {
+    const auto r = answer(s.token, body.dump());
+    ASSERT_TRUE(r) << what;
+    EXPECT_EQ(r->status, status) << what << ": " << r->body;
+    EXPECT_EQ(dump(f.db), played) << what;
+  };
+  expect2(400, {{"trial", 99}, {"dimension", "spc"}, {"direction", "increase"}},
+          "trial out of range");
+  expect2(400, {{"trial", -1}, {"dimension", "spc"}, {"direction", "increase"}}, "negative trial");
+  expect2(400, {{"trial", "0"}, {"dimension", "spc"}, {"direction", "increase"}},
+          "trial as a string");
+  expect2(400, {{"trial", 0}, {"dimension", "speed"}, {"direction", "increase"}},
+          "unknown dimension");
+  expect2(400,
+          {{"trial", 0}, {"dimension", "spc'); DROP TABLE trials; --"}, {"direction", "increase"}},
+          "SQL-looking dimension");
+  expect2(400, {{"trial", 0}, {"dimension", "spc"}, {"direction", "up"}}, "unknown direction");
+  expect2(409, {{"trial", 1}, {"dimension", "spc"}, {"direction", "up"}}, "a later trial");
+  // The other participant's session is untouched by all of this; its own first trial is unplayed.
+  const auto r = answer(other.token, answerFor(trial(c, other)).dump());
+  EXPECT_EQ(r->status, 409) << r->body;
+  EXPECT_EQ(dump(f.db), played);
+}
+
+TEST(StudyServer, RepeatedAnswerAddsNoRowAndReturnsTheStoredOne) {
+  Fixture f;
+  Running run(f.options());
+  httplib::Client c = run.client();
+  const Session s = start(c);
+  const json t0 = trial(c, s);
+  playAll(c, s, t0);
+  ASSERT_EQ(
+      post(c, s, "/api/answer", {{"trial", 0}, {"dimension", "tmp"}, {"direction", "decrease"}}),
+      200);
+  const std::string after = dump(f.db);
+  json reply;
+  EXPECT_EQ(post(c, s, "/api/answer",
+                 {{"trial", 0}, {"dimension", "spc"}, {"direction", "increase"}}, &reply),
+            409);
+  EXPECT_EQ(reply["error"], "already_answered");
+  EXPECT_EQ(reply["answer"]["dimension"], "tmp");
+  EXPECT_EQ(reply["answer"]["direction"], "decrease");
+  EXPECT_EQ(dump(f.db), after);
+  EXPECT_EQ(count(f.db, "SELECT count(*) FROM responses"), 1);
+}
+
+TEST(StudyServer, MediaWithRangeMimeTypesAndCacheHeaders) {
+  Fixture f;
+  Running run(f.options());
+  httplib::Client c = run.client();
+  const json& clip = f.manifest["clips"][0];
+  const std::string bytes = testing::clipBytes(clip["id"], 50000);
+  const std::string url = "/media/" + clip["sha256"].get<std::string>() + ".mp4";
+  auto r = c.Get(url.c_str());
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(r->body, bytes);
+  EXPECT_EQ(r->get_header_value("Content-Type"), "video/mp4");
+  EXPECT_NE(r->get_header_value("Cache-Control").find("immutable"), std::string::npos);
+  EXPECT_EQ(r->get_header_value("Accept-Ranges"), "bytes");
+  r = c.Get(url.c_str(), {{"Range", "bytes=1000-1999"}});
+  EXPECT_EQ(r->status, 206);
+  EXPECT_EQ(r->get_header_value("Content-Range"), "bytes 1000-1999/50000");
+  EXPECT_EQ(r->body, bytes.substr(1000, 1000));
+  r = c.Get(url.c_str(), {{"Range", "bytes=49990-"}});
+  EXPECT_EQ(r->status, 206);
+  EXPECT_EQ(r->get_header_value("Content-Range"), "bytes 49990-49999/50000");
+  EXPECT_EQ(r->body, bytes.substr(49990));
+  r = c.Get(url.c_str(), {{"Range", "bytes=60000-60010"}});
+  EXPECT_EQ(r->status, 416);
+  // Static assets: the page directory's files with their types; nothing outside it.
+  r = c.Get("/");
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(r->get_header_value("Content-Type"), "text/html; charset=utf-8");
+  r = c.Get("/static/app.js");
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(r->get_header_value("Content-Type"), "application/javascript; charset=utf-8");
+  EXPECT_EQ(c.Get("/static/vendor/lib.js")->status, 200);
+  for (const char* bad :
+       {"/media/../manifest.json", "/media/%2e%2e/manifest.json", "/media/%2e%2e%2fmanifest.json",
+        "/static/../../secret.txt", "/static/%2e%2e/%2e%2e/secret.txt",
+        "/static/%2e%2e%2fsecret.txt", "/static/..%2F..%2Fsecret.txt", "/static/leak.js",
+        "/static/.hidden", "/static/vendor/../app.js",
+        "/media/0000000000000000000000000000000000000000000000000000000000000000.mp4",
+        "/set/manifest.json", "/clips/u1-neutral.mp4"}) {
+    r = c.Get(bad);
+    ASSERT_TRUE(r) << bad;
+    EXPECT_GE(r->status, 400) << bad;
+    EXPECT_LT(r->status, 500) << bad;
+    EXPECT_EQ(r->body.find("outside the page directory"), std::string::npos) << bad;
+    EXPECT_EQ(r->body.find("\"clips\""), std::string::npos) << bad;
+  }
+  // The media URL of a clip with the wrong extension.
+  EXPECT_EQ(c.Get(("/media/" + clip["sha256"].get<std::string>() + ".png").c_str())->status, 404);
+}
+
+TEST(StudyServer, AdminNeedsTheToken) {
+  Fixture f;
+  Running run(f.options());
+  httplib::Client c = run.client();
+  const Session s = start(c, "?PROLIFIC_PID=<script>alert(1)</script>");
+  const json t0 = trial(c, s);
+  playAll(c, s, t0);
+  ASSERT_EQ(post(c, s, "/api/answer", answerFor(t0)), 200);
+  for (const char* path : {"/admin", "/admin/progress", "/admin/export.csv"}) {
+    auto r = c.Get(path);
+    EXPECT_EQ(r->status, 401) << path;
+    EXPECT_EQ(r->body.find("p-"), std::string::npos) << path << ": " << r->body;
+    r = c.Get((std::string(path) + "?token=admin-secreT").c_str());
+    EXPECT_EQ(r->status, 403) << path;
+    r = c.Get(path, bearer(s.token));  // a participant's token is not the admin's
+    EXPECT_EQ(r->status, 403) << path;
+    EXPECT_EQ(c.Get(path, bearer("admin-secret"))->status, 200) << path;
+    EXPECT_EQ(c.Get((std::string(path) + "?token=admin-secret").c_str())->status, 200) << path;
+  }
+  const json p = json::parse(c.Get("/admin/progress", bearer("admin-secret"))->body);
+  EXPECT_EQ(p["total"], 1);
+  EXPECT_EQ(p["participants"][0]["answered"], 1);
+  const std::string html = c.Get("/admin?token=admin-secret")->body;
+  EXPECT_EQ(html.find("<script>"), std::string::npos);
+  EXPECT_NE(html.find("&lt;script&gt;"), std::string::npos);
+  const std::string csv = c.Get("/admin/export.csv", bearer("admin-secret"))->body;
+  EXPECT_EQ(csv.rfind("participant_id,external_id,study_id,session_id,list,trial_idx,kind,", 0), 0u)
+      << csv;
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2) << csv;  // header + one response
+}
+
+TEST(StudyServer, RestartResumesAtTheFirstUnansweredTrial) {
+  Fixture f;
+  Session s;
+  json mid;
+  {
+    Running run(f.options());
+    httplib::Client c = run.client();
+    s = start(c);
+    for (int i = 0; i < 3; ++i) {
+      const json t = trial(c, s);
+      playAll(c, s, t);
+      ASSERT_EQ(post(c, s, "/api/answer", answerFor(t)), 200);
+    }
+    mid = trial(c, s);
+    // Trial 3's first clip has ended; the second has not.
+    ASSERT_EQ(post(c, s, "/api/event", {{"trial", 3}, {"position", 0}, {"type", "ended"}}), 200);
+  }
+  Running run(f.options());
+  httplib::Client c = run.client();
+  const json t = trial(c, s);
+  EXPECT_EQ(t["index"], 3);
+  EXPECT_EQ(t["clips"], [&] {
+    json clips = mid["clips"];
+    clips[0]["ended"] = true;
+    return clips;
+  }());
+  EXPECT_EQ(post(c, s, "/api/answer", answerFor(t)), 409);  // clip 1 has not ended yet
+  ASSERT_EQ(post(c, s, "/api/event", {{"trial", 3}, {"position", 1}, {"type", "ended"}}), 200);
+  EXPECT_EQ(post(c, s, "/api/answer", answerFor(t)), 200);
+}
+
+TEST(StudyServer, RateLimitPerClient) {
+  Fixture f;
+  ServerOptions o = f.options();
+  o.rate_limit = 5;  // a bucket of kRateBurstSeconds * 5 = 10 requests
+  Running run(o);
+  httplib::Client c = run.client();
+  int ok = 0, limited = 0;
+  for (int i = 0; i < 30; ++i) {
+    const auto r = c.Get("/static/app.js");
+    (r->status == 429 ? limited : ok) += 1;
+  }
+  EXPECT_GE(limited, 15);
+  EXPECT_LE(ok, 14);
+}
+
+TEST(StudyServer, RefusesAMalformedSetAndADatabaseOfAnotherSet) {
+  Fixture f;
+  std::ofstream(fs::path(f.set_dir) / "manifest.json")
+      << "{\"version\": 1, \"clips\": [{\"id\": 3}]}";
+  try {
+    StudyServer server(f.options());
+    FAIL() << "a malformed manifest was accepted";
+  } catch (const StudyError& e) {
+    EXPECT_NE(std::string(e.what()).find("manifest.json: clips[0].id"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(f.db));
+  // A listed file that is missing.
+  json m = f.manifest;
+  m["clips"][2]["path"] = "clips/missing.mp4";
+  std::ofstream(fs::path(f.set_dir) / "manifest.json") << m.dump();
+  EXPECT_THROW(StudyServer server(f.options()), StudyError);
+  m["clips"][2]["path"] = "../secret.txt";
+  std::ofstream(fs::path(f.set_dir) / "manifest.json") << m.dump();
+  EXPECT_THROW(StudyServer server(f.options()), StudyError);
+  // A database whose trials show clips another set had.
+  std::ofstream(fs::path(f.set_dir) / "manifest.json") << f.manifest.dump();
+  {
+    Running run(f.options());
+    httplib::Client c = run.client();
+    start(c);
+  }
+  TempDir other("gesturelab_study_other");
+  testing::writeSet(other.path(), {{"v1"}, {"spc"}, {"abrupt"}, 100});
+  ServerOptions o = f.options();
+  o.stimuli_dir = other.path().string();
+  try {
+    StudyServer server(o);
+    FAIL() << "a database of another set was accepted";
+  } catch (const StudyError& e) {
+    EXPECT_NE(std::string(e.what()).find("which the stimulus set"), std::string::npos) << e.what();
+  }
+}
+
+// kill -9 of the server during a load of answers from concurrent participants: after a restart
+// every answer that got its 200 is in the database, and the database is intact.
+TEST(StudyServer, KillNineLosesNoAcknowledgedAnswer) {
+  Fixture f;
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::close(fds[0]);
+    try {
+      ServerOptions o = f.options();
+      o.rate_limit = 0;
+      StudyServer server(o);
+      const int port = server.port();
+      [[maybe_unused]] const ssize_t n = ::write(fds[1], &port, sizeof port);
+      server.run();
+    } catch (...) {
+    }
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  int port = 0;
+  ASSERT_EQ(::read(fds[0], &port, sizeof port), static_cast<ssize_t>(sizeof port));
+  ::close(fds[0]);
+
+  std::mutex mu;
+  std::vector<std::pair<std::string, int>> acked;  // (participant, trial)
+  std::atomic<int> acks{0};
+  std::vector<std::thread> clients;
+  for (int k = 0; k < 8; ++k)
+    clients.emplace_back([&] {
+      httplib::Client c("127.0.0.1", port);
+      c.set_connection_timeout(2);
+      c.set_read_timeout(2);
+      while (true) {
+        const auto r0 = c.Post("/api/session", "", "application/json");
+        if (!r0 || r0->status != 201) return;
+        const json j = json::parse(r0->body);
+        const Session s{j["token"], j["participant"], j["count"]};
+        for (int i = 0; i < s.count; ++i) {
+          const auto rt = c.Get("/api/trial", bearer(s.token));
+          if (!rt || rt->status != 200) return;
+          const json t = json::parse(rt->body);
+          for (const json& clip : t["clips"])
+            if (post(c, s, "/api/event",
+                     {{"trial", i}, {"position", clip["position"]}, {"type", "ended"}}) != 200)
+              return;
+          if (post(c, s, "/api/answer", answerFor(t)) != 200) return;
+          std::lock_guard<std::mutex> lock(mu);
+          acked.emplace_back(s.participant, i);
+          ++acks;
+        }
+      }
+    });
+  while (acks < 150) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ::kill(child, SIGKILL);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  EXPECT_TRUE(WIFSIGNALED(status));
+  for (std::thread& t : clients) t.join();
+  ASSERT_GE(acked.size(), 150u);
+  EXPECT_EQ(integrity(f.db), "ok");
+  for (const auto& [participant, idx] : acked)
+    EXPECT_EQ(count(f.db, "SELECT count(*) FROM responses WHERE participant_id = '" + participant +
+                              "' AND trial_idx = " + std::to_string(idx)),
+              1)
+        << participant << " " << idx;
+  // The restarted server serves on from the database.
+  Running run(f.options());
+  EXPECT_GE(run.server().participantCount(), 1u);
+  EXPECT_EQ(integrity(f.db), "ok");
+}
+
+}  // namespace
+}  // namespace gesturelab::study
