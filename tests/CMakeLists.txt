@@ -100,6 +100,11 @@ set_tests_properties(bvh_three PROPERTIES LABELS outside)
 add_test(NAME mp4_chromium COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/outside/mp4_chromium_test.sh
          $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
 set_tests_properties(mp4_chromium PROPERTIES LABELS outside TIMEOUT 120)
+# A whole participant session of `gesturelab study serve` in Chromium (drag ranking, a reload that
+# resumes), then the database rows.
+add_test(NAME study_chromium COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/outside/study_chromium_test.sh
+         $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
+set_tests_properties(study_chromium PROPERTIES LABELS "outside;study" TIMEOUT 180)
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)

@@ -1,0 +1,219 @@
+// The participant pages of `gesturelab study serve` (docs/study-runner.md, "JSON API"):
+// consent -> instructions -> the trials the server hands out one at a time (practice, forced
+// choice, ranking) -> optional questionnaire -> completion code and redirect. The server decides
+// everything: which trial is next (so a reload resumes there), whether answering is open (every
+// clip has ended once), and when the study is complete. Texts come from text-LANG.json.
+'use strict';
+(() => {
+  const TOKEN_KEY = 'gesturelab-session';
+  const app = document.getElementById('app');
+  let T = {};  // the texts
+  const fmt = (s, vars) => s.replace(/\{(\w+)\}/g, (_, k) => (k in vars ? vars[k] : ''));
+  const el = (tag, attrs = {}, ...kids) => {
+    const e = document.createElement(tag);
+    for (const [k, v] of Object.entries(attrs)) {
+      if (k === 'text') e.textContent = v;
+      else if (k.startsWith('on')) e.addEventListener(k.slice(2), v);
+      else if (v !== false && v !== undefined) e.setAttribute(k, v === true ? '' : v);
+    }
+    for (const kid of kids) if (kid) e.append(kid);
+    return e;
+  };
+  const show = (...nodes) => { app.replaceChildren(...nodes.filter(Boolean)); const h = app.querySelector('h1'); if (h) { h.tabIndex = -1; h.focus(); } };
+
+  async function api(method, path, body) {
+    const headers = { 'Content-Type': 'application/json' };
+    const token = localStorage.getItem(TOKEN_KEY);
+    if (token) headers.Authorization = 'Bearer ' + token;
+    const r = await fetch(path, { method, headers, body: body === undefined ? (method === 'POST' ? '' : undefined) : JSON.stringify(body) });
+    let json = null;
+    try { json = await r.json(); } catch (e) { json = null; }
+    return { status: r.status, json };
+  }
+  const fail = (msg) => show(el('p', { role: 'alert', text: fmt(T.error || 'Error: {message}', { message: msg }) }));
+
+  async function start() {
+    const lang = (document.documentElement.lang || 'en').slice(0, 2);
+    T = await (await fetch('/static/text-' + lang + '.json')).json();
+    document.title = T.title;
+    if (localStorage.getItem(TOKEN_KEY)) {
+      const r = await api('GET', '/api/trial');
+      if (r.status === 200) return render(r.json);
+      localStorage.removeItem(TOKEN_KEY);  // an unknown session: start again
+    }
+    consent();
+  }
+
+  function consent() {
+    show(el('h1', { text: T.consent_heading }), el('p', { text: T.consent_body }),
+      el('button', { id: 'consent-agree', class: 'primary', text: T.consent_agree, onclick: async () => {
+        const q = new URLSearchParams(location.search);
+        const keep = new URLSearchParams();
+        for (const k of ['PROLIFIC_PID', 'STUDY_ID', 'SESSION_ID']) if (q.has(k)) keep.set(k, q.get(k));
+        const r = await api('POST', '/api/session?' + keep.toString());
+        if (r.status !== 201) return fail(r.json ? r.json.message : 'HTTP ' + r.status);
+        localStorage.setItem(TOKEN_KEY, r.json.token);
+        instructions();
+      } }));
+  }
+
+  function instructions() {
+    const list = el('ul');
+    for (const [, d] of Object.entries(T.dimensions))
+      list.append(el('li', { text: d.name + ': ' + d.increase.replace(/^B /, '') + ' / ' + d.decrease.replace(/^B /, '') }));
+    show(el('h1', { text: T.instructions_heading }), el('p', { text: T.instructions_body }), list,
+      el('p', { text: T.instructions_ranking }),
+      el('button', { id: 'instructions-start', class: 'primary', text: T.instructions_start, onclick: next }));
+  }
+
+  async function next() {
+    const r = await api('GET', '/api/trial');
+    if (r.status !== 200) return fail(r.json ? r.json.message : 'HTTP ' + r.status);
+    render(r.json);
+  }
+
+  function render(trial) {
+    if (trial.done) return trial.questionnaire ? done(trial) : questionnaire(trial);
+    if (trial.kind === 'ranking') return ranking(trial);
+    return forcedChoice(trial);
+  }
+
+  // A clip's video with its play/replay button and playback events (sent to the server, which
+  // answers whether the trial is now answerable).
+  function clipView(trial, clip, label, onAnswerable) {
+    const video = el('video', { src: clip.url, preload: 'auto', playsinline: true, muted: true, 'aria-label': fmt(T.clip_label, { label }) });
+    video.muted = true;
+    const send = (type, extra = {}) => api('POST', '/api/event', { trial: trial.index, position: clip.position, type, media_time: video.currentTime || 0, ...extra })
+      .then((r) => { if (r.status === 200 && r.json.answerable) onAnswerable(); });
+    const box = el('div', { class: 'clip' + (clip.ended ? ' ended' : ''), 'data-position': clip.position });
+    const play = el('button', { class: 'play', type: 'button', text: fmt(clip.ended ? T.replay : T.play, { label }), onclick: () => { video.currentTime = 0; video.play(); } });
+    video.addEventListener('play', () => send('play'));
+    video.addEventListener('pause', () => { if (!video.ended) send('pause'); });
+    video.addEventListener('seeked', () => { if (video.currentTime > 0.05) send('seek'); });
+    video.addEventListener('stalled', () => send('stall'));
+    video.addEventListener('error', () => send('error', { detail: video.error ? 'MediaError ' + video.error.code : 'error' }));
+    video.addEventListener('ended', () => {
+      box.classList.add('ended');
+      play.textContent = fmt(T.replay, { label });
+      send('ended');
+    });
+    const report = el('button', { type: 'button', class: 'report', text: T.does_not_play, onclick: () => { send('no_play'); report.replaceWith(el('span', { text: T.reported })); } });
+    box.append(el('div', { class: 'label', text: fmt(T.clip_label, { label }) }), video, el('div', { class: 'row' }, play, report));
+    return box;
+  }
+
+  function header(trial) {
+    return [el('h1', { text: fmt(T.progress, { n: trial.index + 1, count: trial.count }) }),
+      trial.kind === 'practice' ? el('p', { class: 'banner', text: T.practice_banner }) : null];
+  }
+
+  function forcedChoice(trial) {
+    let answerable = trial.answerable;
+    const submit = el('button', { id: 'submit', class: 'primary', type: 'submit', text: T.submit, disabled: true });
+    const hint = el('p', { class: 'hint', text: T.play_first, hidden: answerable });
+    const dims = el('fieldset', {}, el('legend', { text: T.choice_question }));
+    const dirs = el('fieldset', { hidden: true }, el('legend', { text: T.direction_question }));
+    const update = () => {
+      const dim = form.querySelector('input[name=dimension]:checked');
+      const dir = form.querySelector('input[name=direction]:checked');
+      hint.hidden = answerable;
+      submit.disabled = !(answerable && dim && dir);
+    };
+    for (const [key, d] of Object.entries(T.dimensions)) {
+      dims.append(el('label', { class: 'option' }, el('input', { type: 'radio', name: 'dimension', value: key, onchange: () => {
+        dirs.replaceChildren(el('legend', { text: T.direction_question }));
+        for (const dir of ['increase', 'decrease'])
+          dirs.append(el('label', { class: 'option' }, el('input', { type: 'radio', name: 'direction', value: dir, onchange: update }), ' ' + d[dir]));
+        dirs.hidden = false;
+        update();
+      } }), ' ' + d.name));
+    }
+    const onAnswerable = () => { answerable = true; update(); };
+    const clips = el('div', { class: 'clips' }, ...trial.clips.map((c, i) => clipView(trial, c, 'AB'[i], onAnswerable)));
+    const form = el('form', { onsubmit: async (ev) => {
+      ev.preventDefault();
+      submit.disabled = true;
+      const body = { trial: trial.index, dimension: form.querySelector('input[name=dimension]:checked').value,
+                     direction: form.querySelector('input[name=direction]:checked').value };
+      answer(body);
+    } }, dims, dirs, hint, submit);
+    show(...header(trial), clips, form);
+  }
+
+  function ranking(trial) {
+    let answerable = trial.answerable;
+    const intent = T.intents[trial.intent] || trial.intent;
+    const submit = el('button', { id: 'submit', class: 'primary', type: 'button', text: T.submit, disabled: !answerable });
+    const hint = el('p', { class: 'hint', text: T.play_first, hidden: answerable });
+    const onAnswerable = () => { answerable = true; submit.disabled = false; hint.hidden = true; };
+    const list = el('ol', { class: 'ranking', 'aria-label': fmt(T.ranking_question, { intent }) });
+    const renumber = () => list.querySelectorAll('li').forEach((li, i) => { li.querySelector('.place').textContent = fmt(T.position, { n: i + 1 }); });
+    const move = (li, delta) => {
+      const sib = delta < 0 ? li.previousElementSibling : li.nextElementSibling;
+      if (!sib) return;
+      if (delta < 0) list.insertBefore(li, sib); else list.insertBefore(sib, li);
+      renumber();
+      li.focus();
+    };
+    trial.clips.forEach((c, i) => {
+      const li = el('li', { tabindex: 0, 'data-position': c.position, onkeydown: (ev) => {
+        if (ev.target !== li) return;
+        if (ev.key === 'ArrowUp' && (ev.altKey || ev.ctrlKey)) { ev.preventDefault(); move(li, -1); }
+        if (ev.key === 'ArrowDown' && (ev.altKey || ev.ctrlKey)) { ev.preventDefault(); move(li, 1); }
+      } });
+      li.append(el('span', { class: 'place' }), clipView(trial, c, String(i + 1), onAnswerable),
+        el('div', { class: 'moves' },
+          el('button', { type: 'button', class: 'up', text: T.move_up, onclick: () => move(li, -1) }),
+          el('button', { type: 'button', class: 'down', text: T.move_down, onclick: () => move(li, 1) })));
+      list.append(li);
+    });
+    renumber();
+    if (window.Sortable) window.Sortable.create(list, { animation: 120, forceFallback: true, filter: 'button, video', preventOnFilter: false, onEnd: renumber });
+    // forceFallback: SortableJS's own pointer dragging, the same for mouse and touch.
+    submit.addEventListener('click', () => {
+      submit.disabled = true;
+      answer({ trial: trial.index, order: [...list.querySelectorAll('li')].map((li) => Number(li.dataset.position)) });
+    });
+    show(...header(trial), el('p', { text: fmt(T.ranking_question, { intent }) }), list, hint, submit);
+  }
+
+  async function answer(body) {
+    const r = await api('POST', '/api/answer', body);
+    if (r.status === 200) return render(r.json.next);
+    if (r.status === 409 && r.json && r.json.error === 'already_answered') return next();
+    fail(r.json ? r.json.message : 'HTTP ' + r.status);
+  }
+
+  function questionnaire(trial) {
+    const form = el('form', { id: 'questionnaire' });
+    for (const q of ['age_range', 'gender', 'agent_experience']) {
+      const select = el('select', { name: q, id: 'q-' + q }, el('option', { value: '', text: '—' }));
+      for (const [v, label] of Object.entries(T.answers[q])) select.append(el('option', { value: v, text: label }));
+      select.append(el('option', { value: 'no_answer', text: T.no_answer }));
+      form.append(el('p', {}, el('label', { for: 'q-' + q, text: T[q] }), el('br'), select));
+    }
+    const send = async (skip) => {
+      const body = {};
+      if (!skip) for (const s of form.querySelectorAll('select')) if (s.value) body[s.name] = s.value;
+      const r = await api('POST', '/api/questionnaire', body);
+      if (r.status === 200) return done(r.json.next);
+      if (r.status === 409) return done(trial);
+      fail(r.json ? r.json.message : 'HTTP ' + r.status);
+    };
+    form.append(el('button', { id: 'q-submit', class: 'primary', type: 'submit', text: T.questionnaire_submit }), ' ',
+      el('button', { id: 'q-skip', type: 'button', text: T.questionnaire_skip, onclick: () => send(true) }));
+    form.addEventListener('submit', (ev) => { ev.preventDefault(); send(false); });
+    show(el('h1', { text: T.questionnaire_heading }), form);
+  }
+
+  // Reached only from the server's "done" (the last answer is committed).
+  function done(trial) {
+    if (!trial.completion_code) return show(el('h1', { text: T.done_heading }), el('p', { text: T.done_no_code }));
+    show(el('h1', { text: T.done_heading }),
+      el('p', { id: 'done-code', text: fmt(T.done_code, { code: trial.completion_code }) }),
+      el('p', { text: T.done_redirect }), el('p', {}, el('a', { href: trial.redirect, text: trial.redirect })));
+    if (!window.GESTURELAB_NO_REDIRECT) setTimeout(() => { location.href = trial.redirect; }, 3000);
+  }
+
+  start().catch((e) => fail(String(e)));
+})();

@@ -1,0 +1,128 @@
+// Drives one participant through the study runner's pages in Chromium and checks the database.
+// Usage: node study_chromium_check.mjs URL DB.sqlite [SCREENSHOT_DIR]
+import { chromium } from 'playwright-core';
+import { execFileSync } from 'node:child_process';
+import fs from 'node:fs';
+import path from 'node:path';
+
+const [base, db, shots] = process.argv.slice(2);
+const sql = (q) => execFileSync('sqlite3', ['-readonly', db, q], { encoding: 'utf8' }).trim();
+const fail = (msg) => { throw new Error(`study_chromium_check: ${msg}`); };
+if (shots) fs.mkdirSync(shots, { recursive: true });
+const shot = async (page, name) => { if (shots) await page.screenshot({ path: path.join(shots, name + '.png'), fullPage: true }); };
+
+const browser = await chromium.launch({
+  executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+  args: ['--no-sandbox', '--autoplay-policy=no-user-gesture-required'],
+});
+const errors = [];
+try {
+  const context = await browser.newContext({ viewport: { width: 1280, height: 720 } });
+  await context.addInitScript(() => { window.GESTURELAB_NO_REDIRECT = true; });
+  const page = await context.newPage();
+  page.on('pageerror', (e) => errors.push(String(e)));
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  page.on('response', (r) => { if (r.status() >= 400) errors.push(`${r.status()} ${r.url()}`); });
+  page.on('request', (r) => { if (!r.url().startsWith(base)) errors.push('outside request ' + r.url()); });
+  await page.goto(base + '?PROLIFIC_PID=pw-participant&STUDY_ID=st-1&SESSION_ID=se-1');
+  await page.waitForSelector('#consent-agree');
+  await shot(page, '1-consent');
+  await page.click('#consent-agree');
+  await page.waitForSelector('#instructions-start');
+  await shot(page, '2-instructions');
+  await page.click('#instructions-start');
+
+  const heading = async () => (await page.textContent('h1')).trim();
+  const playAll = async () => {
+    const n = await page.locator('.clip').count();
+    for (let k = 0; k < n; ++k) {
+      await page.locator('.clip').nth(k).locator('button.play').click();
+      await page.locator('.clip').nth(k).and(page.locator('.ended')).waitFor({ timeout: 15000 });
+    }
+    await page.waitForFunction(() => !document.querySelector('.hint') || document.querySelector('.hint').hidden);
+  };
+  const count = 6;  // 1 practice, 4 pairs, 1 ranking group
+  let reloaded = false;
+  let order = null;
+  for (let i = 0; i < count; ++i) {
+    await page.waitForFunction((t) => document.querySelector('h1') && document.querySelector('h1').textContent.trim() === t,
+      `Task ${i + 1} of ${count}`, { timeout: 15000 }).catch(async () => fail(`expected task ${i + 1}, page shows '${await heading()}'`));
+    if (await page.locator('ol.ranking').count()) {
+      await playAll();
+      await shot(page, '5-ranking-before');
+      const positions = () => page.$$eval('ol.ranking li', (lis) => lis.map((li) => Number(li.dataset.position)));
+      const before = await positions();
+      // Drag the last clip to the top (SortableJS), then move the (new) third one up by keyboard.
+      // The whole list in view while dragging (at 1280x720 the page scrolls).
+      await page.setViewportSize({ width: 1280, height: 1400 });
+      const from = await page.locator('ol.ranking li:nth-child(4) .place').boundingBox();
+      const to = await page.locator('ol.ranking li:nth-child(1)').boundingBox();
+      await page.mouse.move(from.x + from.width / 2, from.y + from.height / 2);
+      await page.mouse.down();
+      await page.mouse.move(to.x + 40, to.y + to.height / 2, { steps: 20 });
+      await page.waitForTimeout(200);  // SortableJS's 120 ms animation moves the items
+      await page.mouse.move(to.x + 40, to.y + 4, { steps: 10 });
+      await page.waitForTimeout(200);
+      await page.mouse.move(to.x + 41, to.y + 2, { steps: 2 });
+      await page.mouse.up();
+      await page.waitForTimeout(300);
+      const dragged = await positions();
+      await page.setViewportSize({ width: 1280, height: 720 });
+      if (dragged[0] !== before[3]) fail(`drag did not move the last clip first: ${before} -> ${dragged}`);
+      await page.focus('ol.ranking li:nth-child(3)');
+      await page.keyboard.press('Alt+ArrowUp');
+      order = await positions();
+      const expect = [dragged[0], dragged[2], dragged[1], dragged[3]];
+      if (String(order) !== String(expect)) fail(`keyboard move: ${dragged} -> ${order}, expected ${expect}`);
+      await shot(page, '6-ranking-after');
+      await page.click('#submit');
+    } else {
+      const submit = page.locator('#submit');
+      if (!(await submit.isDisabled())) fail(`task ${i + 1}: answering open before the clips played`);
+      await playAll();
+      await page.check('input[name=dimension][value=spc]');
+      await page.check('input[name=direction][value=increase]');
+      if (i === 1) {
+        await shot(page, '3-forced-choice');
+        await page.setViewportSize({ width: 390, height: 844 });
+        await shot(page, '4-forced-choice-phone');
+        await page.setViewportSize({ width: 1280, height: 720 });
+      }
+      await submit.click();
+    }
+    if (i === 2 && !reloaded) {
+      // Reload in the middle: the page must continue at task 4 (index 3), without consent.
+      await page.waitForFunction(() => document.querySelector('h1').textContent.includes('Task 4'));
+      await page.reload();
+      reloaded = true;
+      if (await page.locator('#consent-agree').count()) fail('the reload went back to consent');
+    }
+  }
+  await page.waitForSelector('#q-submit');
+  await page.selectOption('#q-age_range', '25-34');
+  await page.selectOption('#q-agent_experience', 'some');
+  await shot(page, '7-questionnaire');
+  await page.click('#q-submit');
+  await page.waitForSelector('#done-code');
+  const code = await page.textContent('#done-code');
+  if (!code.includes('TESTCODE')) fail(`completion text '${code}'`);
+  await shot(page, '8-done');
+
+  // The database: every answer, the participant's identifiers, the ranking as roles.
+  if (sql('SELECT count(*) FROM responses') !== String(count)) fail(`responses: ${sql('SELECT count(*) FROM responses')}`);
+  if (sql("SELECT count(*) FROM participants WHERE external_id = 'pw-participant' AND completed_at IS NOT NULL") !== '1')
+    fail('participant not completed or external_id missing');
+  if (sql("SELECT study_id || '/' || session_id FROM sessions") !== 'st-1/se-1') fail('STUDY_ID/SESSION_ID not recorded');
+  if (sql("SELECT count(*) FROM responses r JOIN trials t ON t.participant_id = r.participant_id AND t.idx = r.trial_idx WHERE t.kind != 'ranking' AND r.dimension = 'spc' AND r.direction = 'increase' AND r.plays >= 2") !== String(count - 1))
+    fail('forced-choice answers');
+  const stim = JSON.parse(sql("SELECT stimulus_ids FROM trials WHERE kind = 'ranking'"));
+  const roles = order.map((p) => sql(`SELECT role FROM stimuli WHERE id = '${stim[p]}'`));
+  const stored = sql("SELECT r.ranking FROM responses r JOIN trials t ON t.participant_id = r.participant_id AND t.idx = r.trial_idx WHERE t.kind = 'ranking'");
+  if (stored !== JSON.stringify(roles)) fail(`ranking stored ${stored}, expected ${JSON.stringify(roles)}`);
+  if (sql("SELECT count(*) FROM playback_events WHERE type = 'ended'") < String(4 * 2 + 2 + 4)) fail('ended events');
+  if (sql("SELECT age_range || '/' || agent_experience FROM questionnaire") !== '25-34/some') fail('questionnaire');
+  if (errors.length) fail('page errors: ' + errors.join('; '));
+  console.log(`study_chromium_check: ${count} tasks, reload resumed at task 4, ranking ${stored}`);
+} finally {
+  await browser.close();
+}
