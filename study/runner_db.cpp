@@ -101,7 +101,8 @@ struct RunnerDb::Impl {
     if (sqlite3_exec(db.get(), sql, nullptr, nullptr, &err) != SQLITE_OK) {
       const std::string msg = err != nullptr ? err : sqlite3_errmsg(db.get());
       sqlite3_free(err);
-      throw StudyError(path, "cannot set up the runner's tables: " + msg);
+      throw StudyError(
+          path, std::string("cannot run '") + std::string(sql).substr(0, 40) + "...': " + msg);
     }
   }
   Stmt prepare(const char* sql, unsigned flags = 0) {
@@ -210,6 +211,17 @@ bool RunnerDb::addQuestionnaire(const QuestionnaireRow& r) {
   impl_->bind(s, 5, r.answered_at);
   return impl_->run(impl_->questionnaire,
                     "questionnaire (participant_id='" + r.participant_id + "')") == 1;
+}
+
+void RunnerDb::transaction(const std::function<void()>& fn) {
+  impl_->exec("BEGIN IMMEDIATE");
+  try {
+    fn();
+  } catch (...) {
+    sqlite3_exec(impl_->db.get(), "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+  impl_->exec("COMMIT");
 }
 
 std::vector<SessionRow> RunnerDb::sessions() {

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <set>
@@ -65,6 +66,10 @@ class RunnerDb {
   void addEvent(const EventRow& row);
   // At most one per participant: a second one adds nothing and returns false.
   bool addQuestionnaire(const QuestionnaireRow& row);
+
+  // Runs `fn` in one transaction (BEGIN IMMEDIATE), committed when it returns, rolled back when
+  // it throws. Not nestable.
+  void transaction(const std::function<void()>& fn);
 
   std::vector<SessionRow> sessions();
   std::vector<ParticipantRow> participants();

@@ -13,10 +13,12 @@
 #include <atomic>
 #include <cerrno>
 #include <chrono>
+#include <condition_variable>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -248,9 +250,27 @@ struct StudyServer::Impl {
     }
   };
 
-  std::mutex mu;  // guards everything below and both database connections
+  std::mutex mu;     // guards the participants' state below
+  std::mutex db_mu;  // guards both database connections
   std::optional<Store> store;
   std::optional<RunnerDb> rdb;
+
+  // Group commit: the writes of every request that arrives while a commit runs go into the next
+  // batch, committed in one transaction per connection (one fsync each), and each request is
+  // answered only after its batch committed. A batch that fails marks the server broken: the
+  // in-memory state may then be ahead of the database, so every later write is refused (500)
+  // until a restart rebuilds the state from the database.
+  struct Batch {
+    std::vector<std::function<void()>> store_ops, rdb_ops;
+    bool done = false;
+    std::string error;
+  };
+  std::mutex commit_mu;
+  std::condition_variable commit_cv;
+  std::shared_ptr<Batch> pending;
+  bool stopping = false;
+  std::atomic<bool> broken{false};
+  std::thread committer;
   std::map<std::string, Participant> participants;  // by id
   std::map<std::string, std::string> by_token;      // token SHA-256 -> participant id
   std::vector<int> list_counts;
@@ -279,6 +299,7 @@ struct StudyServer::Impl {
     admin_token = opt.admin_token.empty() ? randomHex(16) : opt.admin_token;
     admin_sha = sha256Hex(admin_token);
     openDatabase();
+    committer = std::thread([this] { commitLoop(); });
     routes();
     port = opt.port == 0 ? http.bind_to_any_port(opt.host)
                          : (http.bind_to_port(opt.host, opt.port) ? opt.port : -1);
@@ -315,6 +336,69 @@ struct StudyServer::Impl {
       }
     });
     recover();
+  }
+
+  ~Impl() {
+    {
+      std::lock_guard<std::mutex> lock(commit_mu);
+      stopping = true;
+    }
+    commit_cv.notify_all();
+    if (committer.joinable()) committer.join();
+  }
+
+  // Adds writes to the pending batch (caller holds mu, so batches keep the requests' order).
+  std::shared_ptr<Batch> enqueue(std::function<void()> store_op, std::function<void()> rdb_op) {
+    std::lock_guard<std::mutex> lock(commit_mu);
+    if (!pending) pending = std::make_shared<Batch>();
+    if (store_op) pending->store_ops.push_back(std::move(store_op));
+    if (rdb_op) pending->rdb_ops.push_back(std::move(rdb_op));
+    commit_cv.notify_all();
+    return pending;
+  }
+
+  // Waits (without mu) until the batch committed; false (and a 500 sent) when it failed.
+  bool committed(const std::shared_ptr<Batch>& b, httplib::Response& res) {
+    std::unique_lock<std::mutex> lock(commit_mu);
+    commit_cv.wait(lock, [&] { return b->done; });
+    if (b->error.empty()) return true;
+    sendError(res, 500, "internal", "the database refused the write: " + b->error);
+    return false;
+  }
+
+  void commitLoop() {
+    std::unique_lock<std::mutex> lock(commit_mu);
+    while (true) {
+      commit_cv.wait(lock, [&] { return pending != nullptr || stopping; });
+      if (!pending) return;
+      const std::shared_ptr<Batch> b = std::move(pending);
+      pending.reset();
+      lock.unlock();
+      try {
+        std::lock_guard<std::mutex> db_lock(db_mu);
+        if (!b->store_ops.empty())
+          store->transaction([&] {
+            for (const auto& op : b->store_ops) op();
+          });
+        if (!b->rdb_ops.empty())
+          rdb->transaction([&] {
+            for (const auto& op : b->rdb_ops) op();
+          });
+      } catch (const std::exception& e) {
+        b->error = e.what();
+        broken = true;
+      }
+      lock.lock();
+      b->done = true;
+      commit_cv.notify_all();
+    }
+  }
+
+  // Refuses writes after a failed commit (caller sends nothing else).
+  bool writable(httplib::Response& res) {
+    if (!broken) return true;
+    sendError(res, 500, "internal", "a database write failed earlier; restart the server");
+    return false;
   }
 
   // Rebuilds the participants' progress from the database.
@@ -588,7 +672,7 @@ struct StudyServer::Impl {
     });
     http.Get("/admin/export.csv", [this](const httplib::Request& req, httplib::Response& res) {
       if (!admin(req, res)) return;
-      std::lock_guard<std::mutex> lock(mu);
+      std::lock_guard<std::mutex> lock(db_mu);
       res.set_header("Cache-Control", "no-store");
       res.set_header("Content-Disposition", "attachment; filename=\"responses.csv\"");
       res.set_content(rdb->exportCsv(), "text/csv; charset=utf-8");
@@ -607,7 +691,8 @@ struct StudyServer::Impl {
                              " characters, no control characters");
       ids[k] = v;
     }
-    std::lock_guard<std::mutex> lock(mu);
+    std::unique_lock<std::mutex> lock(mu);
+    if (!writable(res)) return;
     std::string id;
     do {
       id = "p-" + randomHex(8);
@@ -632,15 +717,20 @@ struct StudyServer::Impl {
       t.ended.assign(plan[i].stimulus_ids.size(), false);
       p.trials.push_back(std::move(t));
     }
-    store->transaction([&] {
-      store->addParticipant(p.row);
-      for (const TrialState& t : p.trials) store->addTrial(t.row);
-    });
-    rdb->addSession(p.session);
+    std::vector<TrialRow> rows;
+    for (const TrialState& t : p.trials) rows.push_back(t.row);
+    const auto batch = enqueue(
+        [this, prow = p.row, rows] {
+          store->addParticipant(prow);
+          for (const TrialRow& t : rows) store->addTrial(t);
+        },
+        [this, session = p.session] { rdb->addSession(session); });
     by_token[p.session.token_sha256] = id;
     ++list_counts[static_cast<std::size_t>(list)];
     const std::size_t count = p.trials.size();
     participants[id] = std::move(p);
+    lock.unlock();
+    if (!committed(batch, res)) return;
     sendJson(res, 201, json{{"token", token}, {"participant", id}, {"count", count}});
   }
 
@@ -674,9 +764,9 @@ struct StudyServer::Impl {
 
   void postEvent(const httplib::Request& req, httplib::Response& res) {
     const std::optional<json> b = body(req, res);
-    std::lock_guard<std::mutex> lock(mu);
+    std::unique_lock<std::mutex> lock(mu);
     Participant* p = participantOf(req, res);
-    if (p == nullptr || !b) return;
+    if (p == nullptr || !b || !writable(res)) return;
     TrialState* t = currentTrial(*p, *b, res, true);
     if (t == nullptr) return;
     if (!b->contains("position") || !(*b)["position"].is_number_integer())
@@ -710,16 +800,19 @@ struct StudyServer::Impl {
     }
     e.received_ms = nowMs();
     e.received_at = isoMs(e.received_ms);
-    rdb->addEvent(e);
     applyEvent(*t, e);
-    sendJson(res, 200, json{{"recorded", true}, {"answerable", static_cast<bool>(t->opened_ms)}});
+    const bool answerable = t->opened_ms.has_value();
+    const auto batch = enqueue(nullptr, [this, e] { rdb->addEvent(e); });
+    lock.unlock();
+    if (!committed(batch, res)) return;
+    sendJson(res, 200, json{{"recorded", true}, {"answerable", answerable}});
   }
 
   void postAnswer(const httplib::Request& req, httplib::Response& res) {
     const std::optional<json> b = body(req, res);
-    std::lock_guard<std::mutex> lock(mu);
+    std::unique_lock<std::mutex> lock(mu);
     Participant* p = participantOf(req, res);
-    if (p == nullptr || !b) return;
+    if (p == nullptr || !b || !writable(res)) return;
     TrialState* t = currentTrial(*p, *b, res, true);
     if (t == nullptr) return;
     if (!t->opened_ms)
@@ -767,22 +860,28 @@ struct StudyServer::Impl {
     const std::string completed = r.answered_at;
     // Committed (synchronous=FULL) before anything is acknowledged; the last answer and the
     // participant's completion in one transaction.
-    store->transaction([&] {
-      store->addResponse(r);
-      if (last) store->setCompleted(p->row.id, completed);
-    });
+    const auto batch = enqueue(
+        [this, r, last, completed] {
+          if (store->addResponse(r) == Store::Insert::kDuplicate)
+            throw StudyError(opt.db_path,
+                             "a second response for trial " + std::to_string(r.trial_idx));
+          if (last) store->setCompleted(r.participant_id, completed);
+        },
+        nullptr);
     t->response = r;
     if (last) p->row.completed_at = completed;
     json out{{"recorded", true}};
     out["next"] = trialJson(*p);
+    lock.unlock();
+    if (!committed(batch, res)) return;
     sendJson(res, 200, out);
   }
 
   void postQuestionnaire(const httplib::Request& req, httplib::Response& res) {
     const std::optional<json> b = body(req, res);
-    std::lock_guard<std::mutex> lock(mu);
+    std::unique_lock<std::mutex> lock(mu);
     Participant* p = participantOf(req, res);
-    if (p == nullptr || !b) return;
+    if (p == nullptr || !b || !writable(res)) return;
     if (p->current() != p->trials.size())
       return sendError(res, 409, "not_finished", "the questionnaire comes after the last trial");
     QuestionnaireRow q;
@@ -804,10 +903,14 @@ struct StudyServer::Impl {
       *fields[k] = it->get<std::string>();
     }
     q.answered_at = isoMs(nowMs());
-    if (p->questionnaire || !rdb->addQuestionnaire(q))
+    if (p->questionnaire)
       return sendError(res, 409, "already_answered", "the questionnaire is recorded already");
     p->questionnaire = true;
-    sendJson(res, 200, json{{"recorded", true}, {"next", doneJson(*p)}});
+    const json next = doneJson(*p);
+    const auto batch = enqueue(nullptr, [this, q] { rdb->addQuestionnaire(q); });
+    lock.unlock();
+    if (!committed(batch, res)) return;
+    sendJson(res, 200, json{{"recorded", true}, {"next", next}});
   }
 
   json progressJson() const {

@@ -115,6 +115,13 @@ if(benchmark_FOUND)
   gesturelab_test_data(gesturelab_bench)
   set_target_properties(gesturelab_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 endif()
+# The study runner under load: concurrent simulated participants on loopback (./lab bench).
+add_executable(study_load_bench bench/study_load.cpp)
+target_link_libraries(study_load_bench PRIVATE gesturelab::study_runner PkgConfig::HTTPLIB
+                      SQLite::SQLite3 nlohmann_json::nlohmann_json Threads::Threads
+                      gesturelab::options)
+target_include_directories(study_load_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(study_load_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # The repository stands on its own: no tracked file points outside it or to issue numbers.
 add_test(NAME standalone COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/repo/standalone_test.sh

@@ -55,17 +55,25 @@ try {
       // Drag the last clip to the top (SortableJS), then move the (new) third one up by keyboard.
       // The whole list in view while dragging (at 1280x720 the page scrolls).
       await page.setViewportSize({ width: 1280, height: 1400 });
-      const from = await page.locator('ol.ranking li:nth-child(4) .place').boundingBox();
-      const to = await page.locator('ol.ranking li:nth-child(1)').boundingBox();
-      await page.mouse.move(from.x + from.width / 2, from.y + from.height / 2);
-      await page.mouse.down();
-      await page.mouse.move(to.x + 40, to.y + to.height / 2, { steps: 20 });
-      await page.waitForTimeout(200);  // SortableJS's 120 ms animation moves the items
-      await page.mouse.move(to.x + 40, to.y + 4, { steps: 10 });
-      await page.waitForTimeout(200);
-      await page.mouse.move(to.x + 41, to.y + 2, { steps: 2 });
-      await page.mouse.up();
-      await page.waitForTimeout(300);
+      // Drags the clip at `position` to the top of the list with the mouse, slowly (SortableJS
+      // animates every reorder for 120 ms); a machine under load may need a second try.
+      const dragToTop = async (position) => {
+        const from = await page.locator(`ol.ranking li[data-position="${position}"] .place`).boundingBox();
+        const to = await page.locator('ol.ranking li:nth-child(1)').boundingBox();
+        const x = from.x + from.width / 2;
+        await page.mouse.move(x, from.y + from.height / 2);
+        await page.mouse.down();
+        for (let k = 1; k <= 40; ++k) {
+          await page.mouse.move(x, from.y + from.height / 2 + (to.y + 4 - from.y - from.height / 2) * k / 40);
+          await page.waitForTimeout(25);
+        }
+        await page.waitForTimeout(300);
+        await page.mouse.move(x + 1, to.y + 3);
+        await page.waitForTimeout(300);
+        await page.mouse.up();
+        await page.waitForTimeout(300);
+      };
+      for (let attempt = 0; attempt < 3 && (await positions())[0] !== before[3]; ++attempt) await dragToTop(before[3]);
       const dragged = await positions();
       await page.setViewportSize({ width: 1280, height: 720 });
       if (dragged[0] !== before[3]) fail(`drag did not move the last clip first: ${before} -> ${dragged}`);
@@ -91,7 +99,7 @@ try {
       await submit.click();
     }
     if (i === 2 && !reloaded) {
-      // Reload in the middle: the page must continue at task 4 (index 3), without consent.
+      // Reload in the middle: the page must continue at the fourth task (index 3), without consent.
       await page.waitForFunction(() => document.querySelector('h1').textContent.includes('Task 4'));
       await page.reload();
       reloaded = true;
@@ -122,7 +130,7 @@ try {
   if (sql("SELECT count(*) FROM playback_events WHERE type = 'ended'") < String(4 * 2 + 2 + 4)) fail('ended events');
   if (sql("SELECT age_range || '/' || agent_experience FROM questionnaire") !== '25-34/some') fail('questionnaire');
   if (errors.length) fail('page errors: ' + errors.join('; '));
-  console.log(`study_chromium_check: ${count} tasks, reload resumed at task 4, ranking ${stored}`);
+  console.log(`study_chromium_check: ${count} tasks, reload resumed at the fourth task, ranking ${stored}`);
 } finally {
   await browser.close();
 }

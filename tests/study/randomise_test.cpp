@@ -180,7 +180,13 @@ INSTANTIATE_TEST_SUITE_P(
                             10},
                            1},
                       Case{{{"a"}, {"spc", "tmp"}, {"abrupt"}, 10}, 1},
-                      Case{{{"a", "b", "c"}, {"spc"}, {"abrupt", "vigorous"}, 10}, 2}));
+                      Case{{{"a", "b", "c"}, {"spc"}, {"abrupt", "vigorous"}, 10}, 2}),
+    [](const ::testing::TestParamInfo<Case>& info) {
+      const Case& c = info.param;
+      return std::to_string(c.spec.utterances.size()) + "utterances_" +
+             std::to_string(c.spec.dimensions.size()) + "dimensions_" +
+             std::to_string(c.spec.intents.size()) + "intents_" + std::to_string(c.lists) + "lists";
+    });
 
 TEST(SequenceAvoidingRepeats, DrawsEveryValidOrderOfASmallCase) {
   // a a b c: the valid orders (no 'a' next to 'a') of the 4 items are 12 of the 24 permutations;
