@@ -49,8 +49,9 @@ std::string markdownReport(const StudyData& data, const Analysis& a) {
        std::to_string(a.practice_responses) + " practice responses left out, " +
        std::to_string(a.excluded_responses) + " responses of excluded participants left out.\n\n";
   o += "Options: incomplete participants " +
-       std::string(a.options.include_incomplete ? "kept" : "left out") + "; at most " +
-       std::to_string(a.options.max_failed_checks) + " failed attention checks" +
+       std::string(a.options.include_incomplete ? "kept" : "left out") +
+       "; participants with more than " + std::to_string(a.options.max_failed_checks) +
+       " failed attention checks left out" +
        (a.attention_recorded ? "" : " (the study recorded no attention checks)") + "; " +
        (a.options.bootstrap_resamples > 0
             ? std::to_string(a.options.bootstrap_resamples) +
@@ -186,6 +187,8 @@ std::string markdownReport(const StudyData& data, const Analysis& a) {
          (t.m > 0 ? std::string(" (") + toString(t.page.method) + ")" : "") + ". The paper (§6, " +
          std::to_string(kPaperRankingParticipants) +
          " participants): " + std::string(kPaperRankingFindings[i]) + ".\n\n";
+    o += "Wilcoxon signed-rank tests of appropriateness (W+ sums the ranks of the rankings that "
+         "put the first role above the second), two-sided, Holm-adjusted over the six pairs.\n\n";
     o += "| pair | n (non-zero) | W+ | W− | p | p (Holm) |\n| --- | ---: | ---: | ---: | ---: | "
          "---: |\n";
     for (const PostHocRow& r : a.posthoc) {
