@@ -122,6 +122,11 @@ set_tests_properties(mp4_chromium PROPERTIES LABELS outside TIMEOUT 120)
 add_test(NAME stimuli_preview COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/outside/stimuli_preview_test.sh
          $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
 set_tests_properties(stimuli_preview PROPERTIES LABELS outside TIMEOUT 120)
+# A whole participant session of `gesturelab study serve` in Chromium (drag ranking, a reload that
+# resumes), then the database rows.
+add_test(NAME study_chromium COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/outside/study_chromium_test.sh
+         $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
+set_tests_properties(study_chromium PROPERTIES LABELS "outside;study" TIMEOUT 180)
 
 # Chromium opens a simulated study's HTML report: no console errors, self-contained, every chart.
 add_test(NAME report_chromium COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/outside/report_chromium_test.sh
@@ -137,8 +142,24 @@ if(benchmark_FOUND)
   gesturelab_test_data(gesturelab_bench)
   set_target_properties(gesturelab_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 endif()
+# The study runner under load: concurrent simulated participants on loopback (./lab bench).
+add_executable(study_load_bench bench/study_load.cpp)
+target_link_libraries(study_load_bench PRIVATE gesturelab::study_runner PkgConfig::HTTPLIB
+                      SQLite::SQLite3 nlohmann_json::nlohmann_json Threads::Threads
+                      gesturelab::options)
+target_include_directories(study_load_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(study_load_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # The repository stands on its own: no tracked file points outside it or to issue numbers.
 add_test(NAME standalone COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/repo/standalone_test.sh
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(standalone PROPERTIES LABELS repo)
+
+# The study runner: the randomisation's invariants over many seeds, and the HTTP API on an
+# ephemeral loopback port over a temporary database (refusals, Range, admin, restart, kill -9).
+add_executable(study_tests study/randomise_test.cpp study/server_test.cpp)
+target_link_libraries(study_tests PRIVATE gesturelab::study_runner gesturelab::study
+                      SQLite::SQLite3 nlohmann_json::nlohmann_json PkgConfig::HTTPLIB
+                      Threads::Threads GTest::gtest_main gesturelab::options)
+target_include_directories(study_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+gtest_discover_tests(study_tests PROPERTIES LABELS study DISCOVERY_TIMEOUT 60)
