@@ -6,12 +6,12 @@
 #include "analysis/paper_figures.h"
 #include "analysis/report_markdown.h"
 #include "analysis/report_text.h"
+#include "base/html.h"
 
 namespace gesturelab::analysis {
 namespace {
 
 using text::fixed;
-using text::html;
 using text::percent;
 using text::percentInterval;
 using text::pValue;
@@ -33,13 +33,14 @@ class Svg {
          "\" xmlns=\"http://www.w3.org/2000/svg\" "
          "viewBox=\"0 0 " +
          num(w) + " " + num(h) + "\" width=\"" + num(w) + "\" height=\"" + num(h) +
-         "\" role=\"img\" aria-label=\"" + html(title) + "\"><title>" + html(title) + "</title>";
+         "\" role=\"img\" aria-label=\"" + base::htmlEscape(title) + "\"><title>" +
+         base::htmlEscape(title) + "</title>";
   }
   void rect(double x, double y, double w, double h, const std::string& fill,
             const std::string& tip = "") {
     o_ += "<rect x=\"" + num(x) + "\" y=\"" + num(y) + "\" width=\"" + num(std::max(w, 0.0)) +
           "\" height=\"" + num(std::max(h, 0.0)) + "\" fill=\"" + fill + "\">";
-    if (!tip.empty()) o_ += "<title>" + html(tip) + "</title>";
+    if (!tip.empty()) o_ += "<title>" + base::htmlEscape(tip) + "</title>";
     o_ += "</rect>";
   }
   void line(double x1, double y1, double x2, double y2, const std::string& stroke, double width = 1,
@@ -51,17 +52,17 @@ class Svg {
   void text(double x, double y, const std::string& s, const std::string& anchor = "middle",
             const std::string& extra = "") {
     o_ += "<text x=\"" + num(x) + "\" y=\"" + num(y) + "\" text-anchor=\"" + anchor + "\"" + extra +
-          ">" + html(s) + "</text>";
+          ">" + base::htmlEscape(s) + "</text>";
   }
   void diamond(double x, double y, double r, const std::string& fill, const std::string& tip) {
     o_ += "<path d=\"M" + num(x) + " " + num(y - r) + "L" + num(x + r) + " " + num(y) + "L" +
           num(x) + " " + num(y + r) + "L" + num(x - r) + " " + num(y) + "Z\" fill=\"" + fill +
-          "\"><title>" + html(tip) + "</title></path>";
+          "\"><title>" + base::htmlEscape(tip) + "</title></path>";
   }
   void circle(double x, double y, double r, const std::string& stroke, const std::string& tip) {
     o_ += "<circle cx=\"" + num(x) + "\" cy=\"" + num(y) + "\" r=\"" + num(r) +
-          "\" fill=\"white\" stroke=\"" + stroke + "\" stroke-width=\"2\"><title>" + html(tip) +
-          "</title></circle>";
+          "\" fill=\"white\" stroke=\"" + stroke + "\" stroke-width=\"2\"><title>" +
+          base::htmlEscape(tip) + "</title></circle>";
   }
   // A vertical error bar from y1 to y2 at x.
   void whisker(double x, double y1, double y2) {
@@ -276,7 +277,9 @@ std::string tablesFromMarkdown(const std::string& markdown) {
         bool bold = t.starts_with("**") && t.ends_with("**") && t.size() > 4;
         if (bold) t = t.substr(2, t.size() - 4);
         const std::string tag = header ? "th" : "td";
-        out += "<" + tag + ">" + (bold ? "<b>" + html(t) + "</b>" : html(t)) + "</" + tag + ">";
+        out += "<" + tag + ">" +
+               (bold ? "<b>" + base::htmlEscape(t) + "</b>" : base::htmlEscape(t)) + "</" + tag +
+               ">";
       }
       out += "</tr>\n";
       header = false;
@@ -292,15 +295,15 @@ std::string tablesFromMarkdown(const std::string& markdown) {
         in_para = false;
       }
     } else if (line.starts_with("### ")) {
-      out += "<h3>" + html(line.substr(4)) + "</h3>\n";
+      out += "<h3>" + base::htmlEscape(line.substr(4)) + "</h3>\n";
     } else if (line.starts_with("## ")) {
-      out += "<h2>" + html(line.substr(3)) + "</h2>\n";
+      out += "<h2>" + base::htmlEscape(line.substr(3)) + "</h2>\n";
     } else if (line.starts_with("# ")) {
-      out += "<h1>" + html(line.substr(2)) + "</h1>\n";
+      out += "<h1>" + base::htmlEscape(line.substr(2)) + "</h1>\n";
     } else {
       out += in_para ? " " : "<p>";
       in_para = true;
-      out += html(line);
+      out += base::htmlEscape(line);
     }
   }
   if (in_table) out += "</table>\n";
@@ -348,7 +351,8 @@ std::string htmlReport(const StudyData& data, const Analysis& a) {
       "GestureLab analysis of " + std::filesystem::path(data.path).filename().string();
   return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<meta "
          "name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>" +
-         html(title) + "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n" + body +
+         base::htmlEscape(title) + "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n" +
+         body +
          "<p class=\"note\">Circles: the simulated observer's expectation (when the database came "
          "from <code>gesturelab study simulate</code>); diamonds: the paper's published figures "
          "(§6).</p>\n</body>\n</html>\n";

@@ -39,28 +39,6 @@ inline std::string percentInterval(double low, double high) {
   if (std::isnan(low) || std::isnan(high)) return "–";
   return "[" + percent(low) + ", " + percent(high) + "]";
 }
-inline std::string html(std::string_view s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 // Markdown table cells: '|' escaped.
 inline std::string md(std::string_view s) {
   std::string out;

@@ -4,32 +4,11 @@
 #include <map>
 #include <sstream>
 
+#include "base/html.h"
+
 namespace gesturelab::stimuli {
 
 namespace {
-
-std::string esc(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 std::string num(double v, const char* fmt = "%.2f") {
   char buf[32];
@@ -47,8 +26,8 @@ std::string setting(const synth::Expressivity& e) {
 // A video that loads nothing until played; `poster`, if given, is shown before.
 std::string video(const std::string& path, const std::string& poster = "") {
   return "<video controls preload=\"none\"" +
-         (poster.empty() ? std::string() : " poster=\"" + esc(poster) + "\"") + " src=\"" +
-         esc(path) + "\"></video>";
+         (poster.empty() ? std::string() : " poster=\"" + base::htmlEscape(poster) + "\"") +
+         " src=\"" + base::htmlEscape(path) + "\"></video>";
 }
 
 }  // namespace
@@ -63,16 +42,17 @@ std::string previewHtml(const Manifest& m) {
   auto member = [&](const std::string& id, const std::string& label, bool with_composite) {
     std::ostringstream o;
     const auto it = clips.find(id);
-    o << "<figure><figcaption><b>" << esc(label) << "</b> " << esc(id);
+    o << "<figure><figcaption><b>" << base::htmlEscape(label) << "</b> " << base::htmlEscape(id);
     if (it == clips.end()) {
       o << "</figcaption></figure>";
       return o.str();
     }
     const ManifestClip* c = it->second;
-    o << "<br><small>" << esc(setting(c->expressivity)) << "</small></figcaption>";
+    o << "<br><small>" << base::htmlEscape(setting(c->expressivity)) << "</small></figcaption>";
     if (with_composite) {
-      o << "<img alt=\"still of " << esc(id) << "\" src=\"" << esc(c->still) << "\">";
-      o << "<a href=\"" << esc(c->path) << "\">clip</a>";
+      o << "<img alt=\"still of " << base::htmlEscape(id) << "\" src=\""
+        << base::htmlEscape(c->still) << "\">";
+      o << "<a href=\"" << base::htmlEscape(c->path) << "\">clip</a>";
     } else {
       o << video(c->path, c->still);
     }
@@ -82,7 +62,7 @@ std::string previewHtml(const Manifest& m) {
 
   std::ostringstream o;
   o << "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>Stimulus set "
-    << esc(m.set) << "</title>\n<style>\n"
+    << base::htmlEscape(m.set) << "</title>\n<style>\n"
     << "body{font-family:sans-serif;margin:1em;background:#f4f4f4;color:#222}\n"
     << "section{background:#fff;margin:0 0 1em;padding:.6em 1em;border:1px solid #ccc}\n"
     << "section.warn{border:3px solid #c00}\n"
@@ -91,10 +71,10 @@ std::string previewHtml(const Manifest& m) {
     << "table{border-collapse:collapse}td,th{padding:1px 8px;text-align:right}\n"
     << "td:first-child,th:first-child{text-align:left}\n"
     << ".composite video{width:640px}\n</style></head><body>\n";
-  o << "<h1>Stimulus set " << esc(m.set) << "</h1>\n<p>" << m.clips.size() << " clips, "
-    << m.composites.size() << " composites, " << m.pairs.size() << " forced-choice pairs, "
-    << m.rankings.size() << " ranking groups. Built by " << esc(m.program)
-    << (m.shard ? " (shard " + esc(*m.shard) + ")" : "")
+  o << "<h1>Stimulus set " << base::htmlEscape(m.set) << "</h1>\n<p>" << m.clips.size()
+    << " clips, " << m.composites.size() << " composites, " << m.pairs.size()
+    << " forced-choice pairs, " << m.rankings.size() << " ranking groups. Built by "
+    << base::htmlEscape(m.program) << (m.shard ? " (shard " + base::htmlEscape(*m.shard) + ")" : "")
     << ". Pairs whose mean screen difference is below " << num(m.min_difference_px)
     << " px are framed in red. Difference: the hands' mean pixel distance between A and B over "
        "the frames where either moves (gesturelab compare).</p>\n";
@@ -102,9 +82,11 @@ std::string previewHtml(const Manifest& m) {
   o << "<h2>Forced-choice pairs</h2>\n";
   for (const ManifestPair& p : m.pairs) {
     const Difference& d = p.difference;
-    o << "<section id=\"" << esc(p.id) << "\"" << (p.perceptible ? "" : " class=\"warn\"")
-      << "><h3>" << esc(p.id) << "</h3>\n<p>" << esc(p.utterance) << ": " << esc(p.dimension) << " "
-      << esc(p.direction) << " to " << num(p.value, "%g") << " (" << esc(p.order) << ")</p>\n";
+    o << "<section id=\"" << base::htmlEscape(p.id) << "\""
+      << (p.perceptible ? "" : " class=\"warn\"") << "><h3>" << base::htmlEscape(p.id)
+      << "</h3>\n<p>" << base::htmlEscape(p.utterance) << ": " << base::htmlEscape(p.dimension)
+      << " " << base::htmlEscape(p.direction) << " to " << num(p.value, "%g") << " ("
+      << base::htmlEscape(p.order) << ")</p>\n";
     o << "<table><tr><th>at " << d.width << "x" << d.height
       << "</th><th>mean px</th><th>wrist "
          "px</th><th>p95 px</th><th>max px</th><th>closure</th><th>frames</th></tr>"
@@ -112,31 +94,35 @@ std::string previewHtml(const Manifest& m) {
       << "</td><td>" << num(d.p95_px) << "</td><td>" << num(d.max_px) << "</td><td>"
       << num(d.closure_diff, "%.3f") << "</td><td>" << d.frames_compared << "/" << d.frames_total
       << "</td></tr></table>\n<p><small>feature deltas B-A:";
-    for (const auto& [name, v] : d.feature_deltas) o << " " << esc(name) << " " << num(v, "%+.3g");
+    for (const auto& [name, v] : d.feature_deltas)
+      o << " " << base::htmlEscape(name) << " " << num(v, "%+.3g");
     o << "</small></p>\n";
     const bool pair_composite = p.composite && composites.count(*p.composite);
     o << member(p.members[0], "A", pair_composite) << member(p.members[1], "B", pair_composite)
       << "\n";
     if (pair_composite) {
-      o << "<div class=\"composite\"><p>composite (" << esc(composites[*p.composite]->layout)
-        << ")</p>" << video(composites[*p.composite]->path) << "</div>\n";
+      o << "<div class=\"composite\"><p>composite ("
+        << base::htmlEscape(composites[*p.composite]->layout) << ")</p>"
+        << video(composites[*p.composite]->path) << "</div>\n";
     }
     o << "</section>\n";
   }
   o << "<h2>Ranking groups</h2>\n";
   for (const ManifestRanking& r : m.rankings) {
-    o << "<section id=\"" << esc(r.id) << "\"><h3>" << esc(r.id) << "</h3>\n<p>" << esc(r.utterance)
-      << ", intent " << esc(r.intent) << ", Latin-square row " << r.order << ": ";
+    o << "<section id=\"" << base::htmlEscape(r.id) << "\"><h3>" << base::htmlEscape(r.id)
+      << "</h3>\n<p>" << base::htmlEscape(r.utterance) << ", intent " << base::htmlEscape(r.intent)
+      << ", Latin-square row " << r.order << ": ";
     for (std::size_t i = 0; i < 4; ++i)
-      o << (i ? ", " : "") << (i + 1) << " = " << esc(r.conditions[i]);
+      o << (i ? ", " : "") << (i + 1) << " = " << base::htmlEscape(r.conditions[i]);
     o << "</p>\n";
     const bool rank_composite = r.composite && composites.count(*r.composite);
     for (std::size_t i = 0; i < 4; ++i)
       o << member(r.members[i], std::to_string(i + 1), rank_composite);
     o << "\n";
     if (rank_composite) {
-      o << "<div class=\"composite\"><p>composite (" << esc(composites[*r.composite]->layout)
-        << ")</p>" << video(composites[*r.composite]->path) << "</div>\n";
+      o << "<div class=\"composite\"><p>composite ("
+        << base::htmlEscape(composites[*r.composite]->layout) << ")</p>"
+        << video(composites[*r.composite]->path) << "</div>\n";
     }
     o << "</section>\n";
   }
