@@ -15,6 +15,7 @@
 #include "cli/expressivity_options.h"
 #include "cli/stimuli_command.h"
 #include "cli/study_command.h"
+#include "cli/study_export_command.h"
 #include "cli/study_serve_command.h"
 #include "render/clip.h"
 #include "render/composite.h"
@@ -368,6 +369,8 @@ int main(int argc, char** argv) {
   CLI::App* stimuli_cmd = stic.add(app);
   cli::StudyServeCommand ssc;
   ssc.add(*study_cmd);
+  cli::StudyExportCommand sec;
+  sec.add(*study_cmd);
 
   std::string demo_out = "out/demo";
   CLI::App* demo_cmd = app.add_subcommand("demo", "the main job on built-in data");
@@ -414,6 +417,7 @@ int main(int argc, char** argv) {
       return cc.run([&] { return findData(*data_flag, data_option).dir; }, std::cout);
     if (*analyze_cmd) return ac.run(std::cout);
     if (ssc.selected()) return ssc.run(std::cout);
+    if (sec.selected()) return sec.run(std::cout);
     if (*study_cmd) return stc.run(std::cout);
     if (*stimuli_cmd)
       return stic.run([&] { return findData(*data_flag, data_option).dir; }, std::cout);

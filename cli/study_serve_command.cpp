@@ -5,6 +5,7 @@
 #include <ostream>
 
 #include "cli/data_lookup.h"
+#include "study/error.h"
 #include "study/randomise.h"
 
 namespace gesturelab::cli {
@@ -25,9 +26,18 @@ std::string defaultWebDir() {
 
 CLI::App* StudyServeCommand::add(CLI::App& study) {
   serve_ = study.add_subcommand(
-      "serve", "serve the default study of a built stimulus set to participants (until Ctrl-C)");
-  serve_->add_option("--stimuli", options.stimuli_dir, "the built stimulus set (its manifest.json)")
-      ->required()
+      "serve",
+      "serve a study (a definition, or the default study of a built stimulus set) to participants "
+      "(until Ctrl-C)");
+  serve_
+      ->add_option("--study", options.study_file,
+                   "the study definition (XML; docs/formats.md section 17); default: the "
+                   "default study of --stimuli")
+      ->type_name("FILE");
+  serve_
+      ->add_option("--stimuli", options.stimuli_dir,
+                   "the built stimulus set (its manifest.json); required unless the definition "
+                   "names it")
       ->type_name("DIR");
   serve_
       ->add_option("--db", options.db_path,
@@ -63,6 +73,13 @@ CLI::App* StudyServeCommand::add(CLI::App& study) {
 }
 
 int StudyServeCommand::run(std::ostream& out) const {
+  // A definition sets these itself: giving them too is refused, never silently overridden.
+  if (!options.study_file.empty())
+    for (const char* name : {"--lists", "--completion-code", "--redirect"})
+      if (serve_->count(name) > 0)
+        throw study::StudyError(name, std::string("the study definition ") + options.study_file +
+                                          " sets this; change it there (docs/formats.md "
+                                          "section 17)");
   study::ServerOptions o = options;
   if (o.web_dir.empty()) o.web_dir = defaultWebDir();
   if (!quiet) o.log = &std::cerr;

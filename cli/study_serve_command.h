@@ -1,7 +1,8 @@
-// `gesturelab study serve --stimuli DIR --db FILE [--host 127.0.0.1] [--port 8080]
-// [--admin-token T] [--lists N] [--rate-limit R] [--completion-code C] [--redirect URL]
-// [--web DIR] [--quiet]`: serves the default study of a built stimulus set to participants
-// (study/server.h) until SIGINT or SIGTERM.
+// `gesturelab study serve [--study FILE] [--stimuli DIR] --db FILE [--host 127.0.0.1]
+// [--port 8080] [--admin-token T] [--lists N] [--rate-limit R] [--completion-code C]
+// [--redirect URL] [--web DIR] [--quiet]`: serves a study definition, or the default study of a
+// built stimulus set, to participants (study/server.h) until SIGINT or SIGTERM. With --study,
+// --lists, --completion-code and --redirect are refused (the definition sets them).
 #pragma once
 
 #include <CLI/CLI.hpp>

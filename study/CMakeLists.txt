@@ -8,13 +8,14 @@ target_link_libraries(gesturelab_study PRIVATE SQLite::SQLite3 nlohmann_json::nl
                       gesturelab::options)
 
 # gesturelab::study_runner — the study runner: the stimulus set's manifest as the runner reads
-# it, the randomisation, the runner's database tables and the HTTP server (cpp-httplib).
+# it, the study definition (XML), the randomisation, the runner's database tables and the HTTP server (cpp-httplib).
 find_package(OpenSSL REQUIRED)
 find_package(Threads REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
-add_library(gesturelab_study_runner manifest.cpp randomise.cpp runner_db.cpp server.cpp)
+add_library(gesturelab_study_runner definition.cpp export.cpp manifest.cpp randomise.cpp runner_db.cpp
+            server.cpp)
 add_library(gesturelab::study_runner ALIAS gesturelab_study_runner)
 target_include_directories(gesturelab_study_runner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gesturelab_study_runner PUBLIC gesturelab::study
                       PRIVATE SQLite::SQLite3 nlohmann_json::nlohmann_json PkgConfig::HTTPLIB
-                      OpenSSL::Crypto Threads::Threads gesturelab::options)
+                      OpenSSL::Crypto Threads::Threads gesturelab::options pugixml::pugixml)

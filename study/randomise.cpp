@@ -80,7 +80,10 @@ std::vector<std::size_t> sequenceAvoidingRepeats(const std::vector<std::string>&
   return order;
 }
 
-StudyDesign defaultDesign(const StimulusSet& set, int lists) {
+namespace {
+
+// The set's pairs (sorted by dimension, direction, utterance) and complete ranking groups.
+StudyDesign collect(const StimulusSet& set) {
   StudyDesign d;
   std::map<std::string, std::string> neutral;  // utterance -> neutral clip id
   for (const SetEntry& e : set.entries)
@@ -127,15 +130,122 @@ StudyDesign defaultDesign(const StimulusSet& set, int lists) {
   });
   if (d.pairs.empty() && d.rankings.empty())
     throw StudyError(set.manifest, "no forced-choice pair and no ranking group: nothing to ask");
-  if (lists < 1 || lists > kMaxLists)
-    throw StudyError("--lists",
-                     std::to_string(lists) + " is outside 1.." + std::to_string(kMaxLists));
-  if (lists > 1 && lists > static_cast<int>(d.pairs.size()))
-    throw StudyError("--lists", std::to_string(lists) + " lists but only " +
-                                    std::to_string(d.pairs.size()) + " pairs");
-  d.lists = lists;
-  if (d.pairs.empty()) d.practice_trials = 0;
   return d;
+}
+
+}  // namespace
+
+StudyDesign designFromDefinition(const StimulusSet& set, const StudyDefinition& def) {
+  StudyDesign all = collect(set);
+  const bool from_file = !def.file.empty();
+  // Errors name the definition's line, or the command-line option of the default study.
+  const auto where = [&](int line, const char* option) {
+    return from_file ? def.file + ":" + std::to_string(line) : std::string(option);
+  };
+  StudyDesign d;
+  d.blocks = def.blocks;
+  const bool has_fc =
+      std::find(d.blocks.begin(), d.blocks.end(), "forced_choice") != d.blocks.end();
+  const bool has_rk = std::find(d.blocks.begin(), d.blocks.end(), "ranking") != d.blocks.end();
+  if (has_rk) {
+    if (all.rankings.empty() && from_file)
+      throw StudyError(where(def.ranking_line, ""),
+                       "<ranking>: the set " + set.dir + " has no complete ranking group");
+    d.rankings = all.rankings;
+  }
+  if (!has_fc) {
+    d.practice_trials = 0;
+    return d;
+  }
+  std::vector<ChoicePair> pairs;
+  if (def.practice_utterance) {
+    for (const ChoicePair& p : all.pairs)
+      (p.utterance == *def.practice_utterance ? d.practice_pairs : pairs).push_back(p);
+    if (d.practice_pairs.empty())
+      throw StudyError(where(def.practice_line, ""),
+                       "<practice utterance>: the set has no pair of utterance '" +
+                           *def.practice_utterance + "'");
+  } else {
+    pairs = all.pairs;
+  }
+  const int n_pairs = static_cast<int>(pairs.size());
+  if (pairs.empty() && from_file)
+    throw StudyError(where(def.forced_choice_line, ""),
+                     "<forced-choice>: the set " + set.dir + " has no forced-choice pair" +
+                         (def.practice_utterance ? " outside the practice utterance" : ""));
+  int lists = def.lists;
+  if (def.trials) {
+    if (def.lists != 1)
+      throw StudyError(where(def.forced_choice_line, ""),
+                       "<forced-choice>: give lists or trials, not both");
+    if (*def.trials > n_pairs)
+      throw StudyError(where(def.forced_choice_line, ""),
+                       "<forced-choice trials>: " + std::to_string(*def.trials) +
+                           " trials per participant but the set has only " +
+                           std::to_string(n_pairs) + " pairs");
+    if (n_pairs % *def.trials != 0) {
+      std::string divisors;
+      for (int k = 1; k <= n_pairs; ++k)
+        if (n_pairs % k == 0) divisors += (divisors.empty() ? "" : ", ") + std::to_string(k);
+      throw StudyError(where(def.forced_choice_line, ""),
+                       "<forced-choice trials>: " + std::to_string(n_pairs) +
+                           " pairs cannot be dealt into equal lists of " +
+                           std::to_string(*def.trials) + " (possible: " + divisors + ")");
+    }
+    lists = n_pairs / *def.trials;
+  }
+  if (lists < 1 || lists > kMaxLists)
+    throw StudyError(where(def.forced_choice_line, "--lists"),
+                     std::to_string(lists) + " lists is outside 1.." + std::to_string(kMaxLists));
+  if (lists > 1 && lists > n_pairs)
+    throw StudyError(
+        where(def.forced_choice_line, "--lists"),
+        std::to_string(lists) + " lists but only " + std::to_string(n_pairs) + " pairs");
+  d.lists = lists;
+  d.practice_trials = def.practice_trials;
+  // One list and no practice utterance: no pair lies outside the list, so the practice pairs are
+  // set aside, evenly spaced over the sorted pairs (the default study sets aside one).
+  if (lists == 1 && !def.practice_utterance && d.practice_trials > 0) {
+    if (d.practice_trials >= n_pairs) {
+      if (from_file)
+        throw StudyError(where(def.practice_line, ""),
+                         "<practice>: " + std::to_string(d.practice_trials) +
+                             " practice trials need as many pairs set aside, and the set has " +
+                             std::to_string(n_pairs) +
+                             " pairs in all (use more lists or a practice utterance)");
+      d.practice_trials = 0;  // the default study of a set with one pair: no practice
+    } else {
+      std::vector<bool> aside(pairs.size(), false);
+      for (int k = 0; k < d.practice_trials; ++k)
+        aside[static_cast<std::size_t>(k * n_pairs / d.practice_trials)] = true;
+      std::vector<ChoicePair> keep;
+      for (std::size_t i = 0; i < pairs.size(); ++i)
+        (aside[i] ? d.practice_pairs : keep).push_back(pairs[i]);
+      pairs = std::move(keep);
+    }
+  }
+  d.pairs = std::move(pairs);
+  // Every list must leave enough pairs outside it for its practice.
+  const int smallest_outside = static_cast<int>(d.practice_pairs.size()) +
+                               static_cast<int>(d.pairs.size()) -
+                               (static_cast<int>(d.pairs.size()) + d.lists - 1) / d.lists;
+  if (d.practice_trials > smallest_outside)
+    throw StudyError(where(def.practice_line, ""),
+                     "<practice>: " + std::to_string(d.practice_trials) +
+                         " practice trials but only " + std::to_string(smallest_outside) +
+                         " pairs lie outside a participant's list");
+  d.attention_checks = def.attention_checks;
+  const int smallest_list = static_cast<int>(d.pairs.size()) / d.lists;
+  if (d.attention_checks > smallest_list)
+    throw StudyError(where(def.attention_line, ""),
+                     "<attention-checks>: " + std::to_string(d.attention_checks) +
+                         " checks but a list has only " + std::to_string(smallest_list) +
+                         " forced-choice trials to spread them over");
+  return d;
+}
+
+StudyDesign defaultDesign(const StimulusSet& set, int lists) {
+  return designFromDefinition(set, defaultDefinition(lists, "", kDefaultRedirectUrl));
 }
 
 int leastFilledList(const std::vector<int>& filled) {
@@ -144,9 +254,9 @@ int leastFilledList(const std::vector<int>& filled) {
 
 std::vector<PlannedTrial> planTrials(const StudyDesign& design, int list, std::uint64_t seed) {
   Rng rng(seed);
-  std::vector<ChoicePair> pairs;
+  std::vector<ChoicePair> pairs, outside = design.practice_pairs;
   for (std::size_t k = 0; k < design.pairs.size(); ++k)
-    if (static_cast<int>(k % design.lists) == list) pairs.push_back(design.pairs[k]);
+    (static_cast<int>(k % design.lists) == list ? pairs : outside).push_back(design.pairs[k]);
 
   // A/B order: walk the pairs dimension by dimension (dimensions and pairs within each in a
   // seeded order), alternating the orientation with one running toggle.
@@ -165,12 +275,11 @@ std::vector<PlannedTrial> planTrials(const StudyDesign& design, int list, std::u
       toggle = !toggle;
     }
   }
-  const auto choiceTrial = [&](std::size_t i, const char* kind) {
-    const ChoicePair& p = pairs[i];
+  const auto pairTrial = [](const ChoicePair& p, bool neutral_is_first, const char* kind) {
     PlannedTrial t;
     t.kind = kind;
     t.correct_dimension = p.dimension;
-    if (neutral_first[i]) {
+    if (neutral_is_first) {
       t.stimulus_ids = {p.neutral, p.modified};
       t.correct_direction = p.direction;
     } else {
@@ -180,14 +289,66 @@ std::vector<PlannedTrial> planTrials(const StudyDesign& design, int list, std::u
     return t;
   };
 
+  // Practice: distinct pairs outside the list (designFromDefinition made sure there are enough).
   std::vector<PlannedTrial> practice, choice, ranking;
-  for (int k = 0; k < design.practice_trials && !pairs.empty(); ++k)
-    practice.push_back(choiceTrial(rng.below(pairs.size()), "practice"));
+  std::vector<std::size_t> pool(outside.size());
+  for (std::size_t i = 0; i < pool.size(); ++i) pool[i] = i;
+  shuffle(pool, rng);
+  std::vector<bool> used_outside(outside.size(), false);
+  for (int k = 0; k < design.practice_trials && static_cast<std::size_t>(k) < pool.size(); ++k) {
+    used_outside[pool[static_cast<std::size_t>(k)]] = true;
+    practice.push_back(
+        pairTrial(outside[pool[static_cast<std::size_t>(k)]], rng.below(2) == 1, "practice"));
+  }
 
   std::vector<std::string> cats;
   for (const ChoicePair& p : pairs) cats.push_back(p.dimension);
   for (const std::size_t i : sequenceAvoidingRepeats(cats, rng))
-    choice.push_back(choiceTrial(i, "forced_choice"));
+    choice.push_back(pairTrial(pairs[i], neutral_first[i], "forced_choice"));
+
+  // Attention checks: check j after a seeded trial of the j-th of `checks` equal parts.
+  const std::size_t n = choice.size();
+  const auto checks = static_cast<std::size_t>(design.attention_checks);
+  if (checks > 0 && n >= checks) {
+    // Candidates, in order of preference: a pair outside the list not used for practice, any
+    // pair outside the list, one of the list's own; each tier first among the candidates whose
+    // dimension differs from both neighbours, then (no such pair at all) among all of them.
+    std::vector<std::pair<const ChoicePair*, int>> cands;  // (pair, tier)
+    for (std::size_t i = 0; i < outside.size(); ++i)
+      cands.emplace_back(&outside[i], used_outside[i] ? 1 : 0);
+    for (const ChoicePair& p : pairs) cands.emplace_back(&p, 2);
+    std::vector<bool> cand_used(cands.size(), false);
+    std::vector<std::size_t> after(checks);  // the check goes after choice[after[j] - 1]
+    for (std::size_t j = 0; j < checks; ++j) {
+      const std::size_t lo = 1 + j * n / checks, hi = 1 + (j + 1) * n / checks;
+      after[j] = lo + rng.below(hi - lo);
+    }
+    std::vector<PlannedTrial> merged;
+    std::size_t next_check = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      merged.push_back(choice[i]);
+      while (next_check < checks && after[next_check] == i + 1) {
+        const std::string before = *choice[i].correct_dimension;
+        const std::string following = i + 1 < n ? *choice[i + 1].correct_dimension : "";
+        // The best (lowest) rank: differing before not, then unused before used, then tier.
+        const auto rank = [&](std::size_t c) {
+          const bool differs =
+              cands[c].first->dimension != before && cands[c].first->dimension != following;
+          return (differs ? 0 : 6) + (cand_used[c] ? 3 : 0) + cands[c].second;
+        };
+        int best = 1 << 30;
+        for (std::size_t c = 0; c < cands.size(); ++c) best = std::min(best, rank(c));
+        std::vector<std::size_t> from;
+        for (std::size_t c = 0; c < cands.size(); ++c)
+          if (rank(c) == best) from.push_back(c);
+        const std::size_t pick = from[rng.below(from.size())];
+        cand_used[pick] = true;
+        merged.push_back(pairTrial(*cands[pick].first, rng.below(2) == 1, "attention"));
+        ++next_check;
+      }
+    }
+    choice = std::move(merged);
+  }
 
   // Ranking: order by intent without repeats, positions by rotation of a seeded base order:
   // trial k puts role r at position (base[r] + k + offset) mod 4.
@@ -208,10 +369,10 @@ std::vector<PlannedTrial> planTrials(const StudyDesign& design, int list, std::u
   }
 
   std::vector<PlannedTrial> out = practice;
-  const auto& first = design.forced_choice_first ? choice : ranking;
-  const auto& second = design.forced_choice_first ? ranking : choice;
-  out.insert(out.end(), first.begin(), first.end());
-  out.insert(out.end(), second.begin(), second.end());
+  for (const std::string& b : design.blocks) {
+    const auto& block = b == "ranking" ? ranking : choice;
+    out.insert(out.end(), block.begin(), block.end());
+  }
   return out;
 }
 

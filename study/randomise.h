@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "study/definition.h"
 #include "study/manifest.h"
 
 namespace gesturelab::study {
@@ -28,16 +29,25 @@ struct RankingGroup {
 inline constexpr std::array<const char*, 4> kRankingRoles = {"neutral", "strong", "slight",
                                                              "inconsistent"};
 
-// The default study of a set: every (neutral, modified) pair of an utterance and every complete
-// ranking group, dealt into `lists` lists. Pairs are sorted by (dimension, direction, utterance)
-// and pair k goes to list k mod lists, so every list has each dimension's pairs within one of
-// each other; every list has every ranking group.
+// A study's design over a set: every (neutral, modified) pair of an utterance and every complete
+// ranking group, the pairs dealt into `lists` lists. Pairs are sorted by (dimension, direction,
+// utterance) and pair k goes to list k mod lists, so every list has each dimension's pairs
+// within one of each other; every list has every ranking group.
+//
+// Practice trials never show a pair of the participant's own list (docs/study-runner.md,
+// "Practice"): they are drawn from `practice_pairs` (pairs set aside for practice only: those of
+// the definition's practice utterance, or, when there is one list and no practice utterance,
+// `practice_trials` pairs taken out of the list, evenly spaced over the sorted pairs) together
+// with the pairs of the other lists.
 struct StudyDesign {
-  std::vector<ChoicePair> pairs;
+  std::vector<ChoicePair> pairs;           // the main pairs, dealt into the lists
+  std::vector<ChoicePair> practice_pairs;  // shown only as practice (and attention checks)
   std::vector<RankingGroup> rankings;
   int lists = 1;
-  int practice_trials = 1;          // forced-choice trials recorded as kind 'practice', first
-  bool forced_choice_first = true;  // the block order: forced choice, then ranking
+  int practice_trials = 1;   // forced-choice trials recorded as kind 'practice', first
+  int attention_checks = 0;  // kind 'attention', spread through the forced-choice block
+  // The blocks in the order they run: "forced_choice", "ranking" (either may be absent).
+  std::vector<std::string> blocks = {"forced_choice", "ranking"};
 };
 inline constexpr int kMaxLists = 64;
 
@@ -47,10 +57,19 @@ inline constexpr int kMaxLists = 64;
 // exceeds the number of pairs.
 StudyDesign defaultDesign(const StimulusSet& set, int lists);
 
+// The design a definition asks for (definition.h). Throws StudyError naming FILE:LINE of the
+// element at fault: a block with no trials in this set (no pairs, no ranking groups), more
+// trials per participant than pairs, trials that do not divide the pairs into equal lists, more
+// lists than pairs, a practice utterance the set lacks or with no pairs, more practice trials
+// or attention checks than pairs outside a list (or forced-choice trials) allow.
+StudyDesign designFromDefinition(const StimulusSet& set, const StudyDefinition& definition);
+
 // A trial as planned for one participant (the fields of a trials row).
 struct PlannedTrial {
-  std::string kind;  // practice | forced_choice | ranking
+  std::string kind;  // practice | forced_choice | attention | ranking
   std::vector<std::string> stimulus_ids;
+  // forced choice and practice: the change from the first clip to the second; attention: the
+  // answer the trial asks for (which is that change too).
   std::optional<std::string> correct_dimension, correct_direction, intent;
 };
 
@@ -65,7 +84,17 @@ struct PlannedTrial {
 //    with no two consecutive trials of the same intent;
 //  - ranking positions: a Latin-square rotation of a seeded base order, so that over the
 //    participant's ranking trials each role stands in each position equally often (within one);
-//  - practice: `practice_trials` of the list's pairs drawn by the seed, kind 'practice'.
+//  - practice: `practice_trials` distinct pairs outside the participant's list (the design's
+//    practice pairs and the other lists' pairs), drawn by the seed, A/B order drawn, kind
+//    'practice';
+//  - attention checks: the forced-choice block of n trials is cut into `attention_checks` equal
+//    parts and check j goes after a seeded trial of part j (never before the first trial), so
+//    they are spread and never adjacent to each other. Each shows a pair outside the list when
+//    there is one (else one of the list's), in a drawn order, chosen among the candidates whose
+//    dimension differs from both neighbouring forced-choice trials when such a candidate
+//    exists; it asks for that pair's change (correct_dimension, correct_direction). The
+//    no-repeat rule of the forced-choice trials holds with the checks removed, and with them in
+//    place whenever a candidate of another dimension exists (three or more dimensions).
 std::vector<PlannedTrial> planTrials(const StudyDesign& design, int list, std::uint64_t seed);
 
 // The list a new participant gets: the least filled (fewest participants so far), the lowest

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "study/error.h"
+#include "study/export.h"
 
 namespace gesturelab::study {
 namespace {
@@ -40,6 +41,13 @@ CREATE TABLE IF NOT EXISTS questionnaire(
   gender TEXT,
   agent_experience TEXT,
   answered_at TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS runner_info(
+  key TEXT PRIMARY KEY,
+  value TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS session_ends(
+  participant_id TEXT PRIMARY KEY REFERENCES participants(id),
+  reason TEXT NOT NULL CHECK(reason IN ('attention_failed')),
+  ended_at TEXT NOT NULL);
 )sql";
 
 struct DbClose {
@@ -75,23 +83,12 @@ std::vector<std::string> stringArray(const std::string& json_text) {
   return out;
 }
 
-// RFC 4180: a field with a comma, quote, CR or LF is quoted, its quotes doubled.
-std::string csvField(const std::string& v) {
-  if (v.find_first_of(",\"\r\n") == std::string::npos) return v;
-  std::string out = "\"";
-  for (const char c : v) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
-}
-
 }  // namespace
 
 struct RunnerDb::Impl {
   std::string path;
   Db db;
-  Stmt session, event, questionnaire;
+  Stmt session, event, questionnaire, session_end;
 
   [[noreturn]] void fail(const std::string& what) const {
     throw StudyError(path, what + ": " + sqlite3_errmsg(db.get()));
@@ -172,6 +169,10 @@ RunnerDb RunnerDb::open(const std::string& path) {
   impl->questionnaire = impl->prepare(
       "INSERT INTO questionnaire(participant_id, age_range, gender, agent_experience, "
       "answered_at) VALUES(?1, ?2, ?3, ?4, ?5) ON CONFLICT(participant_id) DO NOTHING",
+      SQLITE_PREPARE_PERSISTENT);
+  impl->session_end = impl->prepare(
+      "INSERT INTO session_ends(participant_id, reason, ended_at) VALUES(?1, ?2, ?3) "
+      "ON CONFLICT(participant_id) DO NOTHING",
       SQLITE_PREPARE_PERSISTENT);
   return RunnerDb(std::move(impl));
 }
@@ -312,52 +313,44 @@ std::set<std::string> RunnerDb::questionnaireParticipants() {
   return out;
 }
 
-std::string RunnerDb::exportCsv() {
-  static constexpr const char* kColumns[] = {"participant_id",
-                                             "external_id",
-                                             "study_id",
-                                             "session_id",
-                                             "list",
-                                             "trial_idx",
-                                             "kind",
-                                             "stimulus_ids",
-                                             "utterance",
-                                             "correct_dimension",
-                                             "correct_direction",
-                                             "intent",
-                                             "answered_at",
-                                             "rt_ms",
-                                             "dimension",
-                                             "direction",
-                                             "ranking",
-                                             "plays",
-                                             "attention_passed",
-                                             "dimension_correct",
-                                             "direction_correct"};
-  std::string out;
-  for (std::size_t i = 0; i < std::size(kColumns); ++i)
-    out += (i ? "," : "") + std::string(kColumns[i]);
-  out += "\r\n";
-  impl_->each(
-      "SELECT r.participant_id, p.external_id, s.study_id, s.session_id, s.list, r.trial_idx, "
-      "t.kind, t.stimulus_ids, st.utterance, t.correct_dimension, t.correct_direction, t.intent, "
-      "r.answered_at, r.rt_ms, r.dimension, r.direction, r.ranking, r.plays, r.attention_passed, "
-      "CASE WHEN t.correct_dimension IS NULL THEN NULL ELSE r.dimension = t.correct_dimension END, "
-      "CASE WHEN t.correct_direction IS NULL THEN NULL "
-      "ELSE r.dimension = t.correct_dimension AND r.direction = t.correct_direction END "
-      "FROM responses r JOIN trials t ON t.participant_id = r.participant_id AND t.idx = "
-      "r.trial_idx JOIN participants p ON p.id = r.participant_id "
-      "LEFT JOIN sessions s ON s.participant_id = r.participant_id "
-      "LEFT JOIN stimuli st ON st.id = json_extract(t.stimulus_ids, '$[0]') "
-      "ORDER BY p.rowid, r.trial_idx",
-      [&](sqlite3_stmt* s) {
-        for (int c = 0; c < static_cast<int>(std::size(kColumns)); ++c) {
-          if (c) out += ',';
-          out += csvField(textOr(s, c));
-        }
-        out += "\r\n";
-      });
+std::string RunnerDb::exportCsv() { return exportResponsesCsv(impl_->db.get(), impl_->path); }
+
+void RunnerDb::addSessionEnd(const SessionEndRow& r) {
+  sqlite3_stmt* s = impl_->session_end.get();
+  impl_->bind(s, 1, r.participant_id);
+  impl_->bind(s, 2, r.reason);
+  impl_->bind(s, 3, r.ended_at);
+  impl_->run(impl_->session_end, "session_ends (participant_id='" + r.participant_id + "')");
+}
+
+std::vector<SessionEndRow> RunnerDb::sessionEnds() {
+  std::vector<SessionEndRow> out;
+  impl_->each("SELECT participant_id, reason, ended_at FROM session_ends ORDER BY rowid",
+              [&](sqlite3_stmt* s) {
+                out.push_back({textOr(s, 0), textOr(s, 1), textOr(s, 2)});
+              });
   return out;
+}
+
+std::optional<std::string> RunnerDb::info(const std::string& key) {
+  Stmt s = impl_->prepare("SELECT value FROM runner_info WHERE key = ?1");
+  impl_->bind(s.get(), 1, key);
+  std::optional<std::string> out;
+  const int rc = sqlite3_step(s.get());
+  if (rc == SQLITE_ROW)
+    out = text(s.get(), 0);
+  else if (rc != SQLITE_DONE)
+    impl_->fail("cannot read runner_info");
+  return out;
+}
+
+void RunnerDb::setInfo(const std::string& key, const std::string& value) {
+  Stmt s = impl_->prepare(
+      "INSERT INTO runner_info(key, value) VALUES(?1, ?2) "
+      "ON CONFLICT(key) DO UPDATE SET value = excluded.value");
+  impl_->bind(s.get(), 1, key);
+  impl_->bind(s.get(), 2, value);
+  impl_->run(s, "runner_info (key='" + key + "')");
 }
 
 }  // namespace gesturelab::study

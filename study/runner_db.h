@@ -52,6 +52,13 @@ struct QuestionnaireRow {
   std::string answered_at;
 };
 
+// A session the runner ended before its last trial (docs/study-runner.md, "Attention checks").
+struct SessionEndRow {
+  std::string participant_id;
+  std::string reason;  // attention_failed
+  std::string ended_at;
+};
+
 class RunnerDb {
  public:
   // Opens `path` (which study::Store has created or opened) and creates the runner's tables when
@@ -79,8 +86,14 @@ class RunnerDb {
   std::set<std::string> stimulusIds();
   std::set<std::string> questionnaireParticipants();
 
-  // The long-format export: one row per response, joined with its trial, session and the
-  // stimuli's metadata (docs/study-runner.md, "CSV export"). RFC 4180 quoting, "\r\n" lines.
+  // At most one per participant: a second one adds nothing.
+  void addSessionEnd(const SessionEndRow& row);
+  std::vector<SessionEndRow> sessionEnds();
+  // runner_info: the runner's key/value facts about the database (the study definition's hash).
+  std::optional<std::string> info(const std::string& key);
+  void setInfo(const std::string& key, const std::string& value);
+
+  // The long-format export over this connection (study/export.h exportResponsesCsv).
   std::string exportCsv();
 
  private:

@@ -23,9 +23,11 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <set>
 #include <sstream>
 #include <thread>
 
+#include "study/definition.h"
 #include "study/error.h"
 #include "study/manifest.h"
 #include "study/randomise.h"
@@ -44,6 +46,28 @@ std::int64_t nowMs() {
   return std::chrono::duration_cast<std::chrono::milliseconds>(
              std::chrono::system_clock::now().time_since_epoch())
       .count();
+}
+
+// ms since the Unix epoch of an ISO 8601 UTC time as the runner writes it
+// (YYYY-MM-DDTHH:MM:SS[.mmm]Z); nullopt when it is not one.
+std::optional<std::int64_t> parseIsoMs(const std::string& t) {
+  std::tm tm{};
+  int ms = 0;
+  int y, mo, d, h, mi, sec;
+  char frac[8] = {};
+  if (std::sscanf(t.c_str(), "%4d-%2d-%2dT%2d:%2d:%2d", &y, &mo, &d, &h, &mi, &sec) != 6)
+    return std::nullopt;
+  if (t.size() > 20 && t[19] == '.' && std::sscanf(t.c_str() + 20, "%3[0-9]", frac) == 1) {
+    ms = std::atoi(frac);
+    for (std::size_t k = std::strlen(frac); k < 3; ++k) ms *= 10;
+  }
+  tm.tm_year = y - 1900;
+  tm.tm_mon = mo - 1;
+  tm.tm_mday = d;
+  tm.tm_hour = h;
+  tm.tm_min = mi;
+  tm.tm_sec = sec;
+  return static_cast<std::int64_t>(timegm(&tm)) * 1000 + ms;
 }
 
 // ISO 8601 UTC with milliseconds (formats.md section 14's timestamps).
@@ -224,6 +248,8 @@ std::string sha256Hex(const std::string& text) {
 
 struct StudyServer::Impl {
   ServerOptions opt;
+  StudyDefinition def;
+  nlohmann::json texts_en;  // the page's English texts with the definition's, or null
   StimulusSet set;
   StudyDesign design;
   std::string admin_token;
@@ -242,6 +268,9 @@ struct StudyServer::Impl {
     SessionRow session;
     std::vector<TrialState> trials;
     bool questionnaire = false;
+    int attention_checks = 0, attention_failed = 0;  // answered, failed
+    std::optional<std::string> ended;                // why the session ended early
+    std::int64_t last_activity_ms = 0;               // the session, an event or an answer
 
     std::size_t current() const {
       std::size_t i = 0;
@@ -287,8 +316,9 @@ struct StudyServer::Impl {
   int port = 0;
 
   explicit Impl(ServerOptions o) : opt(std::move(o)) {
-    set = loadStimulusSet(opt.stimuli_dir);
-    design = defaultDesign(set, opt.lists);
+    def = loadDefinition();
+    set = loadStimulusSet(def.stimuli_dir.empty() ? opt.stimuli_dir : def.stimuli_dir);
+    design = designFromDefinition(set, def);
     list_counts.assign(static_cast<std::size_t>(design.lists), 0);
     if (!opt.web_dir.empty()) {
       std::error_code ec;
@@ -296,6 +326,7 @@ struct StudyServer::Impl {
       if (ec || !fs::is_regular_file(fs::path(web_dir) / "index.html"))
         throw StudyError(opt.web_dir, "not a directory of participant pages (no index.html)");
     }
+    loadTexts();
     admin_token = opt.admin_token.empty() ? randomHex(16) : opt.admin_token;
     admin_sha = sha256Hex(admin_token);
     openDatabase();
@@ -307,11 +338,110 @@ struct StudyServer::Impl {
       throw StudyError(opt.host + ":" + std::to_string(opt.port), "cannot bind the address");
   }
 
+  // The definition: the file's, or the default study of the options. Command-line settings
+  // that a definition also makes are refused rather than silently overridden.
+  StudyDefinition loadDefinition() const {
+    if (opt.study_file.empty()) {
+      if (opt.stimuli_dir.empty())
+        throw StudyError("--stimuli", "required without a study definition (--study)");
+      return defaultDefinition(opt.lists, opt.completion_code, opt.redirect);
+    }
+    StudyDefinition d = readDefinition(opt.study_file);
+    const std::string why = "the study definition " + opt.study_file + " sets this; ";
+    if (opt.lists != 1) throw StudyError("--lists", why + "change <forced-choice lists> there");
+    if (!opt.completion_code.empty())
+      throw StudyError("--completion-code", why + "change <completion code> there");
+    if (opt.redirect != kDefaultRedirect)
+      throw StudyError("--redirect", why + "change <completion redirect> there");
+    if (!d.stimuli_dir.empty() && !opt.stimuli_dir.empty())
+      throw StudyError("--stimuli", "the study definition " + opt.study_file +
+                                        " names its set (<stimuli dir>); leave --stimuli out or "
+                                        "remove <stimuli> from the definition");
+    if (d.stimuli_dir.empty() && opt.stimuli_dir.empty())
+      throw StudyError("--stimuli", "the study definition " + opt.study_file +
+                                        " names no set (<stimuli dir>): give --stimuli");
+    return d;
+  }
+
+  // The page's English texts (WEB/text-en.json, when there are pages) with the definition's
+  // English texts over them; the definition's keys must be texts the pages know.
+  void loadTexts() {
+    if (web_dir.empty()) return;
+    std::ifstream in(fs::path(web_dir) / "text-en.json", std::ios::binary);
+    if (!in) return;
+    std::stringstream text;
+    text << in.rdbuf();
+    texts_en = json::parse(text.str(), nullptr, false);
+    if (texts_en.is_discarded() || !texts_en.is_object()) {
+      texts_en = nullptr;
+      return;
+    }
+    for (const auto& [lang, keys] : def.texts)
+      for (const auto& [key, value] : keys) {
+        if (!texts_en.contains(key) || !texts_en[key].is_string())
+          throw StudyError(def.file, "<texts lang=\"" + lang + "\">: '" + key +
+                                         "' is not a text of " + web_dir + "/text-en.json");
+        if (lang == "en") texts_en[key] = value;
+      }
+  }
+
+  std::int64_t clockMs() const { return opt.clock ? opt.clock() : nowMs(); }
+
+  // The attention check's instruction in plain words (text-en.json's attention_instruction with
+  // the answer the check asks for), or a plain fallback without the page's texts.
+  std::string instruction(const std::string& dim, const std::string& dir) const {
+    if (texts_en.is_object() && texts_en.contains("attention_instruction") &&
+        texts_en.contains("dimensions") && texts_en["dimensions"].contains(dim)) {
+      std::string t = texts_en["attention_instruction"].get<std::string>();
+      const json& d = texts_en["dimensions"][dim];
+      for (const auto& [key, value] :
+           {std::pair<std::string, std::string>{"{answer}", d.value(dir, dir)},
+            {"{dimension}", d.value("name", dim)}}) {
+        const auto at = t.find(key);
+        if (at != std::string::npos) t.replace(at, key.size(), value);
+      }
+      return t;
+    }
+    return "Attention check: for this pair, choose the dimension '" + dim +
+           "' and the direction '" + dir + "'.";
+  }
+
+  // How many list slots each list holds now: its completed sessions and its unfinished ones
+  // whose last activity is younger than the slot hold time (an ended session holds none).
+  std::vector<int> heldSlots(std::int64_t now) const {
+    std::vector<int> held(list_counts.size(), 0);
+    const auto hold_ms = static_cast<std::int64_t>(def.slot_hold_minutes * 60000.0);
+    for (const auto& [id, p] : participants) {
+      const auto l = static_cast<std::size_t>(p.session.list);
+      if (l >= held.size()) continue;
+      if (p.row.completed_at || (!p.ended && now - p.last_activity_ms < hold_ms)) ++held[l];
+    }
+    return held;
+  }
+
   void openDatabase() {
     std::error_code ec;
     store.emplace(fs::exists(opt.db_path, ec) ? Store::open(opt.db_path)
                                               : Store::create(opt.db_path));
     rdb.emplace(RunnerDb::open(opt.db_path));
+    // One definition per database: its SHA-256 is recorded when the database is first served.
+    const std::string sha = sha256Hex(def.canonicalJson());
+    const std::optional<std::string> recorded = rdb->info("definition_sha256");
+    if (recorded && *recorded != sha)
+      throw StudyError(opt.db_path,
+                       "was served with another study definition ('" +
+                           rdb->info("definition_name").value_or("?") + "', SHA-256 " +
+                           recorded->substr(0, 12) + "...) than this one ('" + def.name +
+                           "', SHA-256 " + sha.substr(0, 12) +
+                           "...); serve it with the same definition and options, or start a "
+                           "new database");
+    if (!recorded) {
+      rdb->transaction([&] {
+        rdb->setInfo("definition_sha256", sha);
+        rdb->setInfo("definition_name", def.name);
+        rdb->setInfo("definition", def.canonicalJson());
+      });
+    }
     // The stimuli table lists the set's entries; the trials must refer only to them.
     const std::set<std::string> known = rdb->stimulusIds();
     for (const TrialRow& t : rdb->trials())
@@ -411,6 +541,7 @@ struct StudyServer::Impl {
       by_token[s.token_sha256] = s.participant_id;
       if (s.list >= 0 && s.list < static_cast<std::int64_t>(list_counts.size()))
         ++list_counts[static_cast<std::size_t>(s.list)];
+      p.last_activity_ms = parseIsoMs(s.created_at).value_or(0);
       p.session = std::move(s);
     }
     // Participants without a session row (a crash between the two commits of a new session)
@@ -428,11 +559,25 @@ struct StudyServer::Impl {
       if (it == participants.end() ||
           r.trial_idx >= static_cast<std::int64_t>(it->second.trials.size()))
         continue;
-      it->second.trials[static_cast<std::size_t>(r.trial_idx)].response = std::move(r);
+      Participant& p = it->second;
+      TrialState& t = p.trials[static_cast<std::size_t>(r.trial_idx)];
+      if (t.row.kind == "attention") {
+        ++p.attention_checks;
+        if (r.attention_passed == false) ++p.attention_failed;
+      }
+      p.last_activity_ms = std::max(p.last_activity_ms, parseIsoMs(r.answered_at).value_or(0));
+      t.response = std::move(r);
     }
+    // A session ends when its failures reach the limit (derived from the responses, so a crash
+    // between the response and its session_ends row changes nothing).
+    for (auto& [id, p] : participants)
+      if (design.attention_checks > 0 && p.attention_failed >= def.max_attention_failures &&
+          !p.row.completed_at)
+        p.ended = "attention_failed";
     for (const EventRow& e : rdb->events()) {
       const auto it = participants.find(e.participant_id);
       if (it == participants.end()) continue;
+      it->second.last_activity_ms = std::max(it->second.last_activity_ms, e.received_ms);
       if (e.trial_idx < 0 || e.trial_idx >= static_cast<std::int64_t>(it->second.trials.size()))
         continue;
       applyEvent(it->second.trials[static_cast<std::size_t>(e.trial_idx)], e);
@@ -456,7 +601,7 @@ struct StudyServer::Impl {
   void log(const httplib::Request& req, const httplib::Response& res) {
     if (opt.log == nullptr) return;
     // The path only: query strings can hold tokens.
-    const std::string line = isoMs(nowMs()) + " " + req.remote_addr + " " + req.method + " " +
+    const std::string line = isoMs(clockMs()) + " " + req.remote_addr + " " + req.method + " " +
                              req.path + " " + std::to_string(res.status) + "\n";
     std::lock_guard<std::mutex> lock(log_mu);
     *opt.log << line << std::flush;
@@ -540,11 +685,20 @@ struct StudyServer::Impl {
 
   json doneJson(const Participant& p) const {
     json j{{"done", true}, {"count", p.trials.size()}, {"questionnaire", p.questionnaire}};
-    if (!opt.completion_code.empty()) {
-      j["completion_code"] = opt.completion_code;
-      std::string url = opt.redirect;
+    if (p.ended) {
+      // Ended early: no completion code, no questionnaire.
+      j["ended"] = *p.ended;
+      j["attention_failed"] = p.attention_failed;
+      j["max_attention_failures"] = def.max_attention_failures;
+      j["questionnaire_items"] = json::array();
+      return j;
+    }
+    j["questionnaire_items"] = def.questionnaire;
+    if (!def.completion_code.empty()) {
+      j["completion_code"] = def.completion_code;
+      std::string url = def.redirect;
       const auto at = url.find("CODE");
-      if (at != std::string::npos) url.replace(at, 4, percentEncode(opt.completion_code));
+      if (at != std::string::npos) url.replace(at, 4, percentEncode(def.completion_code));
       j["redirect"] = url;
     }
     return j;
@@ -552,7 +706,7 @@ struct StudyServer::Impl {
 
   json trialJson(const Participant& p) const {
     const std::size_t i = p.current();
-    if (i == p.trials.size()) return doneJson(p);
+    if (i == p.trials.size() || p.ended) return doneJson(p);
     const TrialState& t = p.trials[i];
     json clips = json::array();
     for (std::size_t k = 0; k < t.row.stimulus_ids.size(); ++k) {
@@ -572,6 +726,11 @@ struct StudyServer::Impl {
            {"clips", clips},
            {"answerable", static_cast<bool>(t.opened_ms)}};
     if (t.row.intent) j["intent"] = *t.row.intent;
+    if (t.row.kind == "attention") {
+      j["instruction"] = instruction(*t.row.correct_dimension, *t.row.correct_direction);
+      j["required"] = {{"dimension", *t.row.correct_dimension},
+                       {"direction", *t.row.correct_direction}};
+    }
     return j;
   }
 
@@ -659,6 +818,8 @@ struct StudyServer::Impl {
       postQuestionnaire(req, res);
     });
 
+    definitionRoutes();
+
     http.Get("/admin", [this](const httplib::Request& req, httplib::Response& res) {
       if (!admin(req, res)) return;
       std::lock_guard<std::mutex> lock(mu);
@@ -677,6 +838,63 @@ struct StudyServer::Impl {
       res.set_header("Content-Disposition", "attachment; filename=\"responses.csv\"");
       res.set_content(rdb->exportCsv(), "text/csv; charset=utf-8");
     });
+  }
+
+  // The routes of the study definition: what the pages need to know before a session exists
+  // (GET /api/study) and the instructions' labelled examples (GET /api/examples).
+  void definitionRoutes() {
+    http.Get("/api/study", [this](const httplib::Request&, httplib::Response& res) {
+      sendJson(res, 200,
+               json{{"name", def.name},
+                    {"texts", def.texts},
+                    {"questionnaire_items", def.questionnaire},
+                    {"blocks", design.blocks},
+                    {"practice_trials", design.practice_trials},
+                    {"attention_checks", design.attention_checks},
+                    {"max_attention_failures", def.max_attention_failures}});
+    });
+    http.Get("/api/examples", [this](const httplib::Request& req, httplib::Response& res) {
+      std::lock_guard<std::mutex> lock(mu);
+      if (Participant* p = participantOf(req, res)) sendJson(res, 200, examplesJson(*p));
+    });
+  }
+
+  // One labelled example per dimension of the design: a pair, neutral clip first, with its
+  // dimension and direction. Drawn by the participant's seed among the pairs outside their list
+  // (the practice pairs and the other lists'), or among the list's own when no pair of that
+  // dimension lies outside it ("from_own_list": true then).
+  json examplesJson(const Participant& p) const {
+    const int list = static_cast<int>(p.session.list);
+    std::map<std::string, std::vector<const ChoicePair*>> outside, own;
+    for (const ChoicePair& c : design.practice_pairs) outside[c.dimension].push_back(&c);
+    for (std::size_t k = 0; k < design.pairs.size(); ++k) {
+      const ChoicePair& c = design.pairs[k];
+      (static_cast<int>(k % design.lists) == list ? own : outside)[c.dimension].push_back(&c);
+    }
+    std::set<std::string> dims;
+    for (const auto& [d, v] : outside) dims.insert(d);
+    for (const auto& [d, v] : own) dims.insert(d);
+    // A stream of its own (the seed's trial sequence is not disturbed).
+    Rng rng(static_cast<std::uint64_t>(p.row.seed.value_or(0)) ^ 0x6578616d706c6573ULL);
+    json out = json::array();
+    for (const std::string& d : dims) {
+      const bool spare = outside.count(d) != 0;
+      const auto& from = spare ? outside.at(d) : own.at(d);
+      const ChoicePair& c = *from[rng.below(from.size())];
+      json clips = json::array();
+      std::size_t k = 0;
+      for (const std::string& id : {c.neutral, c.modified}) {
+        const SetEntry& e = set.entry(id);
+        clips.push_back({{"position", k++},
+                         {"url", "/media/" + e.sha256 + fs::path(e.path).extension().string()},
+                         {"duration", e.duration}});
+      }
+      out.push_back({{"dimension", c.dimension},
+                     {"direction", c.direction},
+                     {"from_own_list", !spare},
+                     {"clips", clips}});
+    }
+    return json{{"examples", out}};
   }
 
   void createSession(const httplib::Request& req, httplib::Response& res) {
@@ -699,10 +917,11 @@ struct StudyServer::Impl {
     } while (participants.count(id) != 0);
     const std::string token = randomHex(32);
     const std::uint64_t seed = std::stoull(randomHex(8), nullptr, 16) & 0x7fffffffffffffffULL;
-    const int list = leastFilledList(list_counts);
+    const std::int64_t now = clockMs();
+    const int list = leastFilledList(heldSlots(now));
     const std::vector<PlannedTrial> plan = planTrials(design, list, seed);
-    const std::int64_t now = nowMs();
     Participant p;
+    p.last_activity_ms = now;
     p.row = {id, ids[0], static_cast<std::int64_t>(seed), isoMs(now), std::nullopt};
     p.session = {sha256Hex(token), id, list, ids[0], ids[1], ids[2], isoMs(now)};
     for (std::size_t i = 0; i < plan.size(); ++i) {
@@ -754,6 +973,12 @@ struct StudyServer::Impl {
                     {"answer", answerJson(*t.response)}});
       return nullptr;
     }
+    if (p.ended)
+      return sendJson(res, 409,
+                      json{{"error", "session_ended"},
+                           {"message", "this session has ended (" + *p.ended + ")"},
+                           {"next", doneJson(p)}}),
+             nullptr;
     if (static_cast<std::size_t>(idx) != p.current())
       return sendError(res, 409, "not_current_trial",
                        "trial " + std::to_string(idx) + " is not the current trial (" +
@@ -798,9 +1023,10 @@ struct StudyServer::Impl {
                              " characters, no control characters");
       e.detail = (*b)["detail"].get<std::string>();
     }
-    e.received_ms = nowMs();
+    e.received_ms = clockMs();
     e.received_at = isoMs(e.received_ms);
     applyEvent(*t, e);
+    p->last_activity_ms = e.received_ms;
     const bool answerable = t->opened_ms.has_value();
     const auto batch = enqueue(nullptr, [this, e] { rdb->addEvent(e); });
     lock.unlock();
@@ -851,12 +1077,25 @@ struct StudyServer::Impl {
         return sendError(res, 400, "out_of_range", "direction: increase or decrease");
       r.dimension = dim->get<std::string>();
       r.direction = dir->get<std::string>();
+      // An attention check passes when the stated answer was given.
+      if (t->row.kind == "attention")
+        r.attention_passed =
+            r.dimension == t->row.correct_dimension && r.direction == t->row.correct_direction;
     }
-    const std::int64_t now = nowMs();
+    const std::int64_t now = clockMs();
     r.answered_at = isoMs(now);
     r.rt_ms = std::max<std::int64_t>(0, now - *t->opened_ms);
     r.plays = t->plays;
-    const bool last = static_cast<std::size_t>(t->row.idx) + 1 == p->trials.size();
+    p->last_activity_ms = now;
+    std::optional<SessionEndRow> end;
+    if (r.attention_passed) {
+      ++p->attention_checks;
+      if (!*r.attention_passed && ++p->attention_failed >= def.max_attention_failures) {
+        p->ended = "attention_failed";
+        end = SessionEndRow{p->row.id, *p->ended, r.answered_at};
+      }
+    }
+    const bool last = !end && static_cast<std::size_t>(t->row.idx) + 1 == p->trials.size();
     const std::string completed = r.answered_at;
     // Committed (synchronous=FULL) before anything is acknowledged; the last answer and the
     // participant's completion in one transaction.
@@ -867,7 +1106,7 @@ struct StudyServer::Impl {
                              "a second response for trial " + std::to_string(r.trial_idx));
           if (last) store->setCompleted(r.participant_id, completed);
         },
-        nullptr);
+        end ? std::function<void()>([this, row = *end] { rdb->addSessionEnd(row); }) : nullptr);
     t->response = r;
     if (last) p->row.completed_at = completed;
     json out{{"recorded", true}};
@@ -882,8 +1121,12 @@ struct StudyServer::Impl {
     std::unique_lock<std::mutex> lock(mu);
     Participant* p = participantOf(req, res);
     if (p == nullptr || !b || !writable(res)) return;
+    if (p->ended)
+      return sendError(res, 409, "session_ended", "this session has ended (" + *p->ended + ")");
     if (p->current() != p->trials.size())
       return sendError(res, 409, "not_finished", "the questionnaire comes after the last trial");
+    if (def.questionnaire.empty())
+      return sendError(res, 409, "no_questionnaire", "this study has no questionnaire");
     QuestionnaireRow q;
     q.participant_id = p->row.id;
     // The answer sets (docs/study-runner.md, "Questionnaire"); every question may be skipped.
@@ -895,6 +1138,10 @@ struct StudyServer::Impl {
     for (int k = 0; k < 3; ++k) {
       const auto it = b->find(questions[k].first);
       if (it == b->end() || it->is_null()) continue;
+      if (std::find(def.questionnaire.begin(), def.questionnaire.end(), questions[k].first) ==
+          def.questionnaire.end())
+        return sendError(res, 400, "out_of_range",
+                         std::string(questions[k].first) + ": not asked in this study");
       const auto& allowed = questions[k].second;
       if (!it->is_string() ||
           std::find(allowed.begin(), allowed.end(), it->get<std::string>()) == allowed.end())
@@ -902,7 +1149,7 @@ struct StudyServer::Impl {
                          std::string(questions[k].first) + ": not one of the listed answers");
       *fields[k] = it->get<std::string>();
     }
-    q.answered_at = isoMs(nowMs());
+    q.answered_at = isoMs(clockMs());
     if (p->questionnaire)
       return sendError(res, 409, "already_answered", "the questionnaire is recorded already");
     p->questionnaire = true;
@@ -915,7 +1162,7 @@ struct StudyServer::Impl {
 
   json progressJson() const {
     json ps = json::array();
-    int completed = 0;
+    int completed = 0, ended = 0;
     std::vector<int> done_per_list(list_counts.size(), 0);
     for (const auto& [id, p] : participants) {
       std::size_t answered = 0;
@@ -927,6 +1174,7 @@ struct StudyServer::Impl {
         }
       const bool done = p.row.completed_at.has_value();
       completed += done ? 1 : 0;
+      ended += p.ended ? 1 : 0;
       if (done) ++done_per_list[static_cast<std::size_t>(p.session.list)];
       ps.push_back({{"id", id},
                     {"external_id", p.row.external_id ? json(*p.row.external_id) : json(nullptr)},
@@ -935,16 +1183,23 @@ struct StudyServer::Impl {
                     {"answered", answered},
                     {"trials", p.trials.size()},
                     {"last_answer_at", last.empty() ? json(nullptr) : json(last)},
-                    {"completed_at", done ? json(*p.row.completed_at) : json(nullptr)}});
+                    {"completed_at", done ? json(*p.row.completed_at) : json(nullptr)},
+                    {"attention_checks", p.attention_checks},
+                    {"attention_failed", p.attention_failed},
+                    {"ended", p.ended ? json(*p.ended) : json(nullptr)}});
     }
     json lists = json::array();
+    const std::vector<int> held = heldSlots(clockMs());
     for (std::size_t l = 0; l < list_counts.size(); ++l)
-      lists.push_back(
-          {{"list", l}, {"participants", list_counts[l]}, {"completed", done_per_list[l]}});
+      lists.push_back({{"list", l},
+                       {"participants", list_counts[l]},
+                       {"completed", done_per_list[l]},
+                       {"held", held[l]}});
     return json{{"participants", ps},
                 {"lists", lists},
                 {"total", participants.size()},
-                {"completed", completed}};
+                {"completed", completed},
+                {"ended", ended}};
   }
 
   std::string adminHtml(const httplib::Request& req) const {
@@ -957,14 +1212,17 @@ struct StudyServer::Impl {
          "collapse}td,th{border:1px solid #999;padding:.2em .6em;text-align:left}</style></head>"
          "<body><h1>Study progress</h1>";
     h << "<p>" << pr["completed"].get<int>() << " of " << pr["total"].get<std::size_t>()
-      << " participants completed. <a href=\"/admin/export.csv" << tq
+      << " participants completed, " << pr["ended"].get<int>()
+      << " ended by failed attention checks. <a href=\"/admin/export.csv" << tq
       << "\">CSV export (one row per response)</a></p>";
-    h << "<h2>Lists</h2><table><tr><th>list</th><th>participants</th><th>completed</th></tr>";
+    h << "<h2>Lists</h2><table><tr><th>list</th><th>participants</th><th>completed</th>"
+         "<th>slots held</th></tr>";
     for (const json& l : pr["lists"])
       h << "<tr><td>" << l["list"] << "</td><td>" << l["participants"] << "</td><td>"
-        << l["completed"] << "</td></tr>";
+        << l["completed"] << "</td><td>" << l["held"] << "</td></tr>";
     h << "</table><h2>Participants</h2><table><tr><th>id</th><th>external id</th><th>list</th>"
-         "<th>started</th><th>answered</th><th>last answer</th><th>completed</th></tr>";
+         "<th>started</th><th>answered</th><th>last answer</th><th>completed</th>"
+         "<th>attention checks failed</th></tr>";
     for (const json& p : pr["participants"]) {
       const auto str = [](const json& v) {
         return v.is_null() ? std::string() : v.get<std::string>();
@@ -973,7 +1231,8 @@ struct StudyServer::Impl {
         << htmlEscape(str(p["external_id"])) << "</td><td>" << p["list"] << "</td><td>"
         << htmlEscape(str(p["created_at"])) << "</td><td>" << p["answered"] << " / " << p["trials"]
         << "</td><td>" << htmlEscape(str(p["last_answer_at"])) << "</td><td>"
-        << htmlEscape(str(p["completed_at"])) << "</td></tr>";
+        << htmlEscape(str(p["completed_at"])) << "</td><td>" << p["attention_failed"] << " / "
+        << p["attention_checks"] << (p["ended"].is_null() ? "" : " (ended)") << "</td></tr>";
     }
     h << "</table></body></html>\n";
     return h.str();

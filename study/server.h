@@ -7,9 +7,12 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <memory>
 #include <string>
+
+#include "study/definition.h"
 
 namespace gesturelab::study {
 
@@ -23,10 +26,15 @@ inline constexpr int kWorkerThreads = 64;                  // connections served
 inline constexpr double kDefaultRateLimit = 100;           // requests/s per client address
 inline constexpr double kRateBurstSeconds = 2;             // the bucket holds this many seconds
 inline constexpr std::size_t kMaxTrackedClients = 100000;  // rate-limit buckets kept
-inline constexpr const char* kDefaultRedirect =
-    "https://app.prolific.com/submissions/complete?cc=CODE";
+inline constexpr const char* kDefaultRedirect = kDefaultRedirectUrl;  // study/definition.h
 
 struct ServerOptions {
+  // A study definition (study/definition.h); empty: the default study of the set, made of
+  // `lists`, `completion_code` and `redirect`. With a definition those three must keep their
+  // defaults (the definition sets them; a clash is a StudyError naming the option), and
+  // `stimuli_dir` must be empty when the definition names its set (<stimuli dir>) and given
+  // when it does not.
+  std::string study_file;
   std::string stimuli_dir;  // a built stimulus set (its manifest.json)
   std::string db_path;      // created when absent, else opened and resumed
   std::string web_dir;      // the participant pages (study/web); empty: the API only
@@ -38,6 +46,8 @@ struct ServerOptions {
   std::string completion_code;              // empty: no completion code and no redirect
   std::string redirect = kDefaultRedirect;  // CODE is replaced by the completion code
   std::ostream* log = nullptr;              // the request log (one line a request); null: none
+  // The server's clock, ms since the Unix epoch (tests inject one); null: the system clock.
+  std::function<std::int64_t()> clock;
 };
 
 class StudyServer {

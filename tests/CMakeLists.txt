@@ -100,6 +100,10 @@ set_tests_properties(render_cli PROPERTIES LABELS "cli;render")
 add_test(NAME analyze_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze_cli_test.sh
          $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
 set_tests_properties(analyze_cli PROPERTIES LABELS "cli;analysis")
+# `gesturelab study serve --study` and `gesturelab study export` through the executable.
+add_test(NAME study_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/study_cli_test.sh
+         $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
+set_tests_properties(study_cli PROPERTIES LABELS "cli;study" TIMEOUT 120)
 # `gesturelab stimuli build|merge|check` on a tiny set: incremental, resumable, shards, errors.
 add_test(NAME stimuli_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/stimuli_cli_test.sh
          $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
@@ -157,9 +161,11 @@ set_tests_properties(standalone PROPERTIES LABELS repo)
 
 # The study runner: the randomisation's invariants over many seeds, and the HTTP API on an
 # ephemeral loopback port over a temporary database (refusals, Range, admin, restart, kill -9).
-add_executable(study_tests study/randomise_test.cpp study/server_test.cpp)
+add_executable(study_tests study/randomise_test.cpp study/server_test.cpp
+               study/definition_test.cpp)
 target_link_libraries(study_tests PRIVATE gesturelab::study_runner gesturelab::study
                       SQLite::SQLite3 nlohmann_json::nlohmann_json PkgConfig::HTTPLIB
                       Threads::Threads GTest::gtest_main gesturelab::options)
 target_include_directories(study_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(study_tests PRIVATE GESTURELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(study_tests PROPERTIES LABELS study DISCOVERY_TIMEOUT 60)

@@ -1,6 +1,8 @@
 // The participant pages of `gesturelab study serve` (docs/study-runner.md, "JSON API"):
-// consent -> instructions -> the trials the server hands out one at a time (practice, forced
-// choice, ranking) -> optional questionnaire -> completion code and redirect. The server decides
+// consent -> instructions with one labelled example per dimension -> the trials the server hands
+// out one at a time (practice, forced choice, attention checks, ranking) -> optional
+// questionnaire -> completion code and redirect (or, after too many failed attention checks, a
+// polite end without a code). The server decides
 // everything: which trial is next (so a reload resumes there), whether answering is open (every
 // clip has ended once), and when the study is complete. Texts come from text-LANG.json.
 'use strict';
@@ -35,6 +37,9 @@
   async function start() {
     const lang = (document.documentElement.lang || 'en').slice(0, 2);
     T = await (await fetch('/static/text-' + lang + '.json')).json();
+    // The study definition's texts (docs/study-runner.md, GET /api/study) over the page's own.
+    const study = await api('GET', '/api/study');
+    if (study.status === 200 && study.json.texts && study.json.texts[lang]) Object.assign(T, study.json.texts[lang]);
     document.title = T.title;
     if (localStorage.getItem(TOKEN_KEY)) {
       const r = await api('GET', '/api/trial');
@@ -57,12 +62,27 @@
       } }));
   }
 
-  function instructions() {
+  async function instructions() {
     const list = el('ul');
     for (const [, d] of Object.entries(T.dimensions))
       list.append(el('li', { text: d.name + ': ' + d.increase.replace(/^B /, '') + ' / ' + d.decrease.replace(/^B /, '') }));
+    // One labelled example per dimension of the study, from pairs outside the participant's tasks.
+    const r = await api('GET', '/api/examples');
+    const examples = el('section', { id: 'examples', 'aria-labelledby': 'examples-heading' });
+    if (r.status === 200 && r.json.examples.length) {
+      examples.append(el('h2', { id: 'examples-heading', text: T.examples_heading }), el('p', { text: T.examples_intro }));
+      for (const ex of r.json.examples) {
+        const d = T.dimensions[ex.dimension] || { name: ex.dimension };
+        const label = fmt(T.example_label, { name: d.name, answer: d[ex.direction] || ex.direction });
+        const clips = el('div', { class: 'clips' }, ...ex.clips.map((c, i) => el('div', { class: 'clip' },
+          el('div', { class: 'label', text: fmt(T.clip_label, { label: 'AB'[i] }) }),
+          el('video', { src: c.url, controls: true, preload: 'metadata', playsinline: true, muted: true, 'aria-label': label + ' ' + fmt(T.clip_label, { label: 'AB'[i] }) }))));
+        examples.append(el('figure', { class: 'example', 'data-dimension': ex.dimension, 'data-direction': ex.direction },
+          el('figcaption', { text: label }), clips));
+      }
+    }
     show(el('h1', { text: T.instructions_heading }), el('p', { text: T.instructions_body }), list,
-      el('p', { text: T.instructions_ranking }),
+      examples, el('p', { text: T.instructions_ranking }),
       el('button', { id: 'instructions-start', class: 'primary', text: T.instructions_start, onclick: next }));
   }
 
@@ -73,7 +93,9 @@
   }
 
   function render(trial) {
-    if (trial.done) return trial.questionnaire ? done(trial) : questionnaire(trial);
+    if (trial.done && trial.ended) return ended(trial);
+    const items = trial.questionnaire_items || ['age_range', 'gender', 'agent_experience'];
+    if (trial.done) return trial.questionnaire || !items.length ? done(trial) : questionnaire(trial, items);
     if (trial.kind === 'ranking') return ranking(trial);
     return forcedChoice(trial);
   }
@@ -104,7 +126,16 @@
 
   function header(trial) {
     return [el('h1', { text: fmt(T.progress, { n: trial.index + 1, count: trial.count }) }),
-      trial.kind === 'practice' ? el('p', { class: 'banner', text: T.practice_banner }) : null];
+      trial.kind === 'practice' ? el('p', { class: 'banner', text: T.practice_banner }) : null,
+      trial.kind === 'attention' ? el('p', { class: 'banner attention', id: 'attention-instruction', 'data-dimension': trial.required.dimension, 'data-direction': trial.required.direction, text: attentionText(trial) }) : null];
+  }
+
+  // The attention check's instruction in this page's language (the server's English text
+  // otherwise).
+  function attentionText(trial) {
+    const d = trial.required && T.dimensions[trial.required.dimension];
+    if (!d || !T.attention_instruction) return trial.instruction;
+    return fmt(T.attention_instruction, { dimension: d.name, answer: d[trial.required.direction] });
   }
 
   function forcedChoice(trial) {
@@ -181,12 +212,13 @@
     const r = await api('POST', '/api/answer', body);
     if (r.status === 200) return render(r.json.next);
     if (r.status === 409 && r.json && r.json.error === 'already_answered') return next();
+    if (r.status === 409 && r.json && r.json.error === 'session_ended') return render(r.json.next);
     fail(r.json ? r.json.message : 'HTTP ' + r.status);
   }
 
-  function questionnaire(trial) {
+  function questionnaire(trial, items) {
     const form = el('form', { id: 'questionnaire' });
-    for (const q of ['age_range', 'gender', 'agent_experience']) {
+    for (const q of items) {
       const select = el('select', { name: q, id: 'q-' + q }, el('option', { value: '', text: '—' }));
       for (const [v, label] of Object.entries(T.answers[q])) select.append(el('option', { value: v, text: label }));
       select.append(el('option', { value: 'no_answer', text: T.no_answer }));
@@ -204,6 +236,12 @@
       el('button', { id: 'q-skip', type: 'button', text: T.questionnaire_skip, onclick: () => send(true) }));
     form.addEventListener('submit', (ev) => { ev.preventDefault(); send(false); });
     show(el('h1', { text: T.questionnaire_heading }), form);
+  }
+
+  // The session ended early (too many failed attention checks): no code, no redirect.
+  function ended(trial) {
+    show(el('h1', { text: T.ended_heading }),
+      el('p', { id: 'ended', text: fmt(T.ended_body, { failed: trial.attention_failed }) }));
   }
 
   // Reached only from the server's "done" (the last answer is committed).

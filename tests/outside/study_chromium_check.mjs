@@ -29,6 +29,16 @@ try {
   await shot(page, '1-consent');
   await page.click('#consent-agree');
   await page.waitForSelector('#instructions-start');
+  // One labelled example per dimension of the set (spc, tmp), each a playable pair.
+  const examples = await page.$$eval('#examples figure.example', (fs) => fs.map((f) => [f.dataset.dimension, f.dataset.direction, f.querySelectorAll('video').length, f.querySelector('figcaption').textContent]));
+  if (examples.length !== 2 || String(examples.map((e) => e[0]).sort()) !== 'spc,tmp' || examples.some((e) => e[2] !== 2 || !e[3].startsWith('Example: ')))
+    fail(`instructions' examples: ${JSON.stringify(examples)}`);
+  const played = await page.$eval('#examples video', (v) => new Promise((resolve) => {
+    v.addEventListener('ended', () => resolve(true), { once: true });
+    v.addEventListener('error', () => resolve(false), { once: true });
+    v.play().catch(() => resolve(false));
+  }));
+  if (!played) fail('an example video does not play');
   await shot(page, '2-instructions');
   await page.click('#instructions-start');
 
@@ -41,7 +51,8 @@ try {
     }
     await page.waitForFunction(() => !document.querySelector('.hint') || document.querySelector('.hint').hidden);
   };
-  const count = 6;  // 1 practice, 4 pairs, 1 ranking group
+  const count = 6;  // 1 practice (a pair set aside), 3 pairs, 1 attention check, 1 ranking group
+  let attention = 0;
   let reloaded = false;
   let order = null;
   for (let i = 0; i < count; ++i) {
@@ -88,8 +99,19 @@ try {
       const submit = page.locator('#submit');
       if (!(await submit.isDisabled())) fail(`task ${i + 1}: answering open before the clips played`);
       await playAll();
-      await page.check('input[name=dimension][value=spc]');
-      await page.check('input[name=direction][value=increase]');
+      const check = page.locator('#attention-instruction');
+      if (await check.count()) {
+        // Answered as the check asks, from what the page says.
+        ++attention;
+        const [dim, dir, text] = await check.evaluate((b) => [b.dataset.dimension, b.dataset.direction, b.textContent]);
+        if (!text.startsWith('Attention check: ')) fail(`attention instruction '${text}'`);
+        await shot(page, '3-attention-check');
+        await page.check(`input[name=dimension][value=${dim}]`);
+        await page.check(`input[name=direction][value=${dir}]`);
+      } else {
+        await page.check('input[name=dimension][value=spc]');
+        await page.check('input[name=direction][value=increase]');
+      }
       if (i === 1) {
         await shot(page, '3-forced-choice');
         await page.setViewportSize({ width: 390, height: 844 });
@@ -121,8 +143,11 @@ try {
   if (sql("SELECT count(*) FROM participants WHERE external_id = 'pw-participant' AND completed_at IS NOT NULL") !== '1')
     fail('participant not completed or external_id missing');
   if (sql("SELECT study_id || '/' || session_id FROM sessions") !== 'st-1/se-1') fail('STUDY_ID/SESSION_ID not recorded');
-  if (sql("SELECT count(*) FROM responses r JOIN trials t ON t.participant_id = r.participant_id AND t.idx = r.trial_idx WHERE t.kind != 'ranking' AND r.dimension = 'spc' AND r.direction = 'increase' AND r.plays >= 2") !== String(count - 1))
+  if (sql("SELECT count(*) FROM responses r JOIN trials t ON t.participant_id = r.participant_id AND t.idx = r.trial_idx WHERE t.kind IN ('practice', 'forced_choice') AND r.dimension = 'spc' AND r.direction = 'increase' AND r.plays >= 2") !== String(count - 2))
     fail('forced-choice answers');
+  if (attention !== 1) fail(`${attention} attention checks shown`);
+  if (sql("SELECT count(*) FROM responses r JOIN trials t ON t.participant_id = r.participant_id AND t.idx = r.trial_idx WHERE t.kind = 'attention' AND r.attention_passed = 1 AND r.dimension = t.correct_dimension AND r.direction = t.correct_direction") !== '1')
+    fail('the attention check is not recorded as passed');
   const stim = JSON.parse(sql("SELECT stimulus_ids FROM trials WHERE kind = 'ranking'"));
   const roles = order.map((p) => sql(`SELECT role FROM stimuli WHERE id = '${stim[p]}'`));
   const stored = sql("SELECT r.ranking FROM responses r JOIN trials t ON t.participant_id = r.participant_id AND t.idx = r.trial_idx WHERE t.kind = 'ranking'");
@@ -130,7 +155,7 @@ try {
   if (sql("SELECT count(*) FROM playback_events WHERE type = 'ended'") < String(4 * 2 + 2 + 4)) fail('ended events');
   if (sql("SELECT age_range || '/' || agent_experience FROM questionnaire") !== '25-34/some') fail('questionnaire');
   if (errors.length) fail('page errors: ' + errors.join('; '));
-  console.log(`study_chromium_check: ${count} tasks, reload resumed at the fourth task, ranking ${stored}`);
+  console.log(`study_chromium_check: ${count} tasks (one attention check passed, ${examples.length} examples), reload resumed at the fourth task, ranking ${stored}`);
 } finally {
   await browser.close();
 }

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # A whole participant session in Chromium (Debian's, driven by playwright-core) against
 # `gesturelab study serve` on an ephemeral port: a tiny stimulus set of real MP4s (ffmpeg's
-# testsrc, 64x48, 0.6 s), consent, instructions, practice, forced choice, a reload in the middle
-# (it must resume at the right trial), a ranking by drag and drop and by keyboard, the
-# questionnaire and the completion code; then the database rows (study_chromium_check.mjs).
+# testsrc, 64x48, 0.6 s) under a study definition with one attention check: consent,
+# instructions with their labelled examples, practice, forced choice and the attention check
+# (answered as it asks), a reload in the middle (it must resume at the right trial), a ranking by
+# drag and drop and by keyboard, the questionnaire and the completion code; then the database
+# rows (study_chromium_check.mjs).
 # SHOTS=DIR keeps the screenshots to look at.
 set -euo pipefail
 source "$(dirname "$0")/common.sh" "$1" "$2" playwright-core
@@ -26,8 +28,16 @@ for c in "${clips[@]}"; do
 done
 (IFS=,; echo "{\"version\":1,\"clips\":[${entries[*]}],\"composites\":[]}") >"$T/set/manifest.json"
 
-"$BIN" study serve --stimuli "$T/set" --db "$T/study.sqlite" --port 0 --quiet \
-  --web "$ROOT/study/web" --completion-code TESTCODE --admin-token adm >"$T/serve.out" 2>"$T/serve.err" &
+cat >"$T/study.xml" <<'XML'
+<study name="chromium">
+  <stimuli dir="set"/>
+  <forced-choice><attention-checks count="1"/></forced-choice>
+  <ranking/>
+  <completion code="TESTCODE"/>
+</study>
+XML
+"$BIN" study serve --study "$T/study.xml" --db "$T/study.sqlite" --port 0 --quiet \
+  --web "$ROOT/study/web" --admin-token adm >"$T/serve.out" 2>"$T/serve.err" &
 server=$!
 trap 'kill "$server" 2>/dev/null || true; wait "$server" 2>/dev/null || true; rm -rf "$T"' EXIT
 for _ in $(seq 100); do

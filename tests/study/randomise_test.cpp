@@ -27,9 +27,14 @@ StudyDesign designOf(const SetSpec& spec, int lists, TempDir& dir) {
 TEST(DefaultDesign, PairsAndGroupsOfTheSet) {
   TempDir dir("gesturelab_study");
   const StudyDesign d = designOf({}, 1, dir);
-  EXPECT_EQ(d.pairs.size(), 2u * 3 * 2);  // utterances x dimensions x directions
-  EXPECT_EQ(d.rankings.size(), 2u * 2);   // utterances x intents
-  for (const ChoicePair& p : d.pairs) {
+  // Utterances x dimensions x directions; one list leaves no pair outside it, so the practice
+  // pair is set aside.
+  EXPECT_EQ(d.pairs.size(), 2u * 3 * 2 - 1);
+  ASSERT_EQ(d.practice_pairs.size(), 1u);
+  EXPECT_EQ(d.rankings.size(), 2u * 2);  // utterances x intents
+  std::vector<ChoicePair> all = d.pairs;
+  all.insert(all.end(), d.practice_pairs.begin(), d.practice_pairs.end());
+  for (const ChoicePair& p : all) {
     EXPECT_EQ(p.neutral, p.utterance + "-neutral");
     EXPECT_EQ(p.modified, p.utterance + "-" + p.dimension + "-" + p.direction);
   }
@@ -77,14 +82,24 @@ TEST(Randomise, SameSeedSameSequenceOtherSeedOther) {
 struct Case {
   SetSpec spec;
   int lists;
+  int practice = 1;
+  int checks = 0;
 };
 
 class Invariants : public ::testing::TestWithParam<Case> {};
 
 TEST_P(Invariants, OverManySeeds) {
   TempDir dir("gesturelab_study");
-  const StudyDesign d = designOf(GetParam().spec, GetParam().lists, dir);
+  StudyDesign d = designOf(GetParam().spec, GetParam().lists, dir);
   const StimulusSet set = loadStimulusSet((dir.path() / "set").string());
+  if (GetParam().practice != 1 || GetParam().checks != 0) {
+    StudyDefinition def = defaultDefinition(GetParam().lists, "", kDefaultRedirectUrl);
+    def.practice_trials = GetParam().practice;
+    def.attention_checks = GetParam().checks;
+    d = designFromDefinition(set, def);
+  }
+  std::set<std::string> dims_of_set;
+  for (const ChoicePair& p : d.pairs) dims_of_set.insert(p.dimension);
   std::map<int, std::multiset<std::string>> seen_per_list;
   for (std::uint64_t seed = 1; seed <= 300; ++seed) {
     const int list = static_cast<int>(seed % static_cast<std::uint64_t>(d.lists));
@@ -95,10 +110,70 @@ TEST_P(Invariants, OverManySeeds) {
     for (; i < ts.size() && ts[i].kind == "practice"; ++i) {
     }
     EXPECT_EQ(i, static_cast<std::size_t>(d.practice_trials));
-    std::vector<const PlannedTrial*> fc, rk;
-    for (; i < ts.size() && ts[i].kind == "forced_choice"; ++i) fc.push_back(&ts[i]);
+    std::vector<const PlannedTrial*> fc, rk, att, block;
+    const std::size_t block_start = i;
+    for (; i < ts.size() && (ts[i].kind == "forced_choice" || ts[i].kind == "attention"); ++i) {
+      (ts[i].kind == "attention" ? att : fc).push_back(&ts[i]);
+      block.push_back(&ts[i]);
+    }
     for (; i < ts.size() && ts[i].kind == "ranking"; ++i) rk.push_back(&ts[i]);
     EXPECT_EQ(i, ts.size()) << "blocks out of order, seed " << seed;
+    // The list's own pairs (modified clip ids).
+    std::set<std::string> own;
+    for (std::size_t k = 0; k < d.pairs.size(); ++k)
+      if (static_cast<int>(k % d.lists) == list) own.insert(d.pairs[k].modified);
+    const auto modifiedOf = [&](const PlannedTrial& t) {
+      const bool nf = set.entry(t.stimulus_ids[0]).role == "neutral";
+      return set.entry(t.stimulus_ids[nf ? 1 : 0]);
+    };
+    // Practice: distinct pairs, none of the participant's own list, answers consistent.
+    std::set<std::string> practiced;
+    for (std::size_t k = 0; k < block_start; ++k) {
+      const SetEntry& m = modifiedOf(ts[k]);
+      EXPECT_EQ(own.count(m.id), 0u) << m.id << " practised and in the list, seed " << seed;
+      EXPECT_TRUE(practiced.insert(m.id).second) << m.id << " practised twice";
+      EXPECT_EQ(*ts[k].correct_dimension, *m.dimension);
+    }
+    // Attention checks: as many as asked, never first in the block, never adjacent, each asking
+    // for the change its pair shows; no two consecutive trials of one dimension over the whole
+    // block when the set has three or more dimensions.
+    EXPECT_EQ(att.size(), static_cast<std::size_t>(d.attention_checks)) << "seed " << seed;
+    if (!block.empty() && d.attention_checks > 0) {
+      EXPECT_NE(block[0]->kind, "attention") << "seed " << seed;
+    }
+    for (std::size_t k = 0; k < block.size(); ++k) {
+      if (block[k]->kind != "attention") continue;
+      if (k > 0) {
+        EXPECT_NE(block[k - 1]->kind, "attention") << "seed " << seed;
+      }
+      const bool nf = set.entry(block[k]->stimulus_ids[0]).role == "neutral";
+      const SetEntry& m = modifiedOf(*block[k]);
+      EXPECT_EQ(*block[k]->correct_dimension, *m.dimension);
+      EXPECT_EQ(*block[k]->correct_direction,
+                nf ? *m.direction : (*m.direction == "increase" ? "decrease" : "increase"));
+      if (dims_of_set.size() >= 3 && d.lists > 1) {
+        if (k > 0) {
+          EXPECT_NE(*block[k]->correct_dimension, *block[k - 1]->correct_dimension)
+              << "seed " << seed;
+        }
+        if (k + 1 < block.size()) {
+          EXPECT_NE(*block[k]->correct_dimension, *block[k + 1]->correct_dimension)
+              << "seed " << seed;
+        }
+      }
+    }
+    // Spread: the j-th check lies in the j-th of the equal parts of the forced-choice trials.
+    std::size_t seen_fc = 0, j = 0;
+    for (const PlannedTrial* t : block) {
+      if (t->kind != "attention") {
+        ++seen_fc;
+        continue;
+      }
+      const std::size_t n = fc.size(), k = att.size();
+      EXPECT_GE(seen_fc, 1 + j * n / k) << "seed " << seed;
+      EXPECT_LT(seen_fc, 1 + (j + 1) * n / k) << "seed " << seed;
+      ++j;
+    }
     // The list's pairs, each exactly once.
     std::size_t expected_fc = 0;
     for (std::size_t k = 0; k < d.pairs.size(); ++k)
@@ -173,19 +248,24 @@ TEST_P(Invariants, OverManySeeds) {
 
 INSTANTIATE_TEST_SUITE_P(
     Sets, Invariants,
-    ::testing::Values(Case{{}, 1}, Case{{}, 2}, Case{{}, 3},
-                      Case{{{"a", "b", "c"},
-                            {"oac", "spc", "tmp", "flt", "pwr", "rep"},
-                            {"abrupt", "vigorous", "sluggish"},
-                            10},
-                           1},
-                      Case{{{"a"}, {"spc", "tmp"}, {"abrupt"}, 10}, 1},
-                      Case{{{"a", "b", "c"}, {"spc"}, {"abrupt", "vigorous"}, 10}, 2}),
+    ::testing::Values(
+        Case{{}, 1}, Case{{}, 2}, Case{{}, 3}, Case{{}, 2, 3, 2}, Case{{}, 1, 2, 3},
+        Case{
+            {{"a", "b", "c"}, {"oac", "spc", "tmp", "flt", "pwr", "rep"}, {"abrupt"}, 10}, 3, 2, 2},
+        Case{{{"a", "b", "c"},
+              {"oac", "spc", "tmp", "flt", "pwr", "rep"},
+              {"abrupt", "vigorous", "sluggish"},
+              10},
+             1},
+        Case{{{"a"}, {"spc", "tmp"}, {"abrupt"}, 10}, 1},
+        Case{{{"a", "b", "c"}, {"spc"}, {"abrupt", "vigorous"}, 10}, 2}),
     [](const ::testing::TestParamInfo<Case>& info) {
       const Case& c = info.param;
       return std::to_string(c.spec.utterances.size()) + "utterances_" +
              std::to_string(c.spec.dimensions.size()) + "dimensions_" +
-             std::to_string(c.spec.intents.size()) + "intents_" + std::to_string(c.lists) + "lists";
+             std::to_string(c.spec.intents.size()) + "intents_" + std::to_string(c.lists) +
+             "lists_" + std::to_string(c.practice) + "practice_" + std::to_string(c.checks) +
+             "checks";
     });
 
 TEST(SequenceAvoidingRepeats, DrawsEveryValidOrderOfASmallCase) {

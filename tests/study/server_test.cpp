@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "study/error.h"
+#include "study/export.h"
 #include "study/study_set.h"
 #include "temp_dir.h"
 
@@ -181,13 +182,14 @@ TEST(StudyServer, WholeSessionRecordsEveryAnswerAndCompletes) {
   httplib::Client c = run.client();
   const Session s = start(
       c, "?PROLIFIC_PID=x%27%29%3B%20DROP%20TABLE%20responses%3B%20--&STUDY_ID=st1&SESSION_ID=se1");
-  EXPECT_EQ(s.count, 1 + 12 + 4);  // practice, pairs, ranking groups
+  // Practice (a pair set aside, as one list leaves none outside it), pairs, ranking groups.
+  EXPECT_EQ(s.count, 1 + 11 + 4);
   EXPECT_EQ(count(f.db, "SELECT count(*) FROM trials"), s.count);
   json t = trial(c, s);
   for (int i = 0; i < s.count; ++i) {
     ASSERT_FALSE(t["done"]) << i;
     ASSERT_EQ(t["index"], i);
-    EXPECT_EQ(t["kind"], i == 0 ? "practice" : i <= 12 ? "forced_choice" : "ranking");
+    EXPECT_EQ(t["kind"], i == 0 ? "practice" : i <= 11 ? "forced_choice" : "ranking");
     EXPECT_FALSE(t["answerable"]);
     playAll(c, s, t);
     json reply;
@@ -555,6 +557,377 @@ TEST(StudyServer, KillNineLosesNoAcknowledgedAnswer) {
   Running run(f.options());
   EXPECT_GE(run.server().participantCount(), 1u);
   EXPECT_EQ(integrity(f.db), "ok");
+}
+
+// ---- Study definitions: attention checks, slot hold, practice and examples, one definition per
+// database, the export.
+
+// Writes a definition beside the fixture's set.
+std::string writeDefinition(const Fixture& f, const std::string& name, const std::string& body) {
+  const std::string file = f.dir.file(name);
+  std::ofstream(file) << body;
+  return file;
+}
+
+// Answers the current trial: attention checks as `pass` says (the required answer, or another
+// dimension), everything else with answerFor.
+json answerTrial(httplib::Client& c, const Session& s, const json& t, bool pass, int* status) {
+  playAll(c, s, t);
+  json body = answerFor(t);
+  if (t["kind"] == "attention") {
+    const std::string dim = t["required"]["dimension"];
+    body["dimension"] = pass ? dim : (dim == "spc" ? "tmp" : "spc");
+    body["direction"] = t["required"]["direction"];
+  }
+  json reply;
+  *status = post(c, s, "/api/answer", body, &reply);
+  return reply;
+}
+
+TEST(StudyDefinitionServer, AttentionChecksAreRecordedAndEndTheSessionAtTheLimit) {
+  Fixture f;
+  ServerOptions o = f.options();
+  o.completion_code.clear();
+  o.study_file = writeDefinition(f, "att.xml", R"(<study name="att">
+  <stimuli dir="set"/>
+  <forced-choice lists="2"><attention-checks count="3" max-failures="2"/></forced-choice>
+  <ranking/>
+  <completion code="OK1"/>
+</study>)");
+  o.stimuli_dir.clear();
+  Session s;
+  {
+    Running run(o);
+    httplib::Client c = run.client();
+    s = start(c);
+    EXPECT_EQ(s.count, 1 + 6 + 3 + 4);
+    json t = trial(c, s);
+    int checks = 0;
+    while (!t["done"]) {
+      if (t["kind"] == "attention") {
+        ++checks;
+        // The check states its answer in the trial, as the trials row records it.
+        EXPECT_FALSE(t["instruction"].get<std::string>().empty());
+        const std::string dim = t["required"]["dimension"], dir = t["required"]["direction"];
+        EXPECT_NE(t["instruction"].get<std::string>().find(dim), std::string::npos);
+        EXPECT_EQ(count(f.db, "SELECT count(*) FROM trials WHERE participant_id = '" +
+                                  s.participant + "' AND idx = " + std::to_string(int(t["index"])) +
+                                  " AND kind = 'attention' AND correct_dimension = '" + dim +
+                                  "' AND correct_direction = '" + dir + "'"),
+                  1);
+      }
+      int status = 0;
+      const json reply = answerTrial(c, s, t, checks == 1, &status);  // pass the first only
+      ASSERT_EQ(status, 200) << reply.dump();
+      t = reply["next"];
+    }
+    EXPECT_EQ(checks, 3);  // the third check ends it (the second failure)
+    EXPECT_EQ(t["ended"], "attention_failed");
+    EXPECT_FALSE(t.contains("completion_code"));
+    EXPECT_FALSE(t.contains("redirect"));
+    EXPECT_EQ(t["questionnaire_items"], json::array());
+    EXPECT_EQ(trial(c, s), t);
+    // Nothing more is taken from an ended session, and nothing changes.
+    const std::string before = dump(f.db);
+    json reply;
+    EXPECT_EQ(post(c, s, "/api/event", {{"trial", 0}, {"position", 0}, {"type", "play"}}, &reply),
+              409);
+    const int next_idx = static_cast<int>(count(
+        f.db,
+        "SELECT max(trial_idx) + 1 FROM responses WHERE participant_id = '" + s.participant + "'"));
+    EXPECT_EQ(
+        post(c, s, "/api/event", {{"trial", next_idx}, {"position", 0}, {"type", "play"}}, &reply),
+        409);
+    EXPECT_EQ(reply["error"], "session_ended");
+    EXPECT_EQ(reply["next"]["ended"], "attention_failed");
+    EXPECT_EQ(post(c, s, "/api/questionnaire", json::object(), &reply), 409);
+    EXPECT_EQ(dump(f.db), before);
+    const json p = json::parse(c.Get("/admin/progress", bearer("admin-secret"))->body);
+    EXPECT_EQ(p["ended"], 1);
+    EXPECT_EQ(p["participants"][0]["attention_failed"], 2);
+  }
+  EXPECT_EQ(count(f.db, "SELECT count(*) FROM responses WHERE attention_passed = 1"), 1);
+  EXPECT_EQ(count(f.db, "SELECT count(*) FROM responses WHERE attention_passed = 0"), 2);
+  EXPECT_EQ(count(f.db,
+                  "SELECT count(*) FROM responses WHERE attention_passed IS NOT NULL AND "
+                  "(participant_id, trial_idx) NOT IN (SELECT participant_id, idx FROM "
+                  "trials WHERE kind = 'attention')"),
+            0);
+  EXPECT_EQ(count(f.db, "SELECT count(*) FROM session_ends WHERE reason = 'attention_failed'"), 1);
+  EXPECT_EQ(count(f.db, "SELECT count(*) FROM participants WHERE completed_at IS NULL"), 1);
+  // After a restart the session is still ended.
+  Running run(o);
+  httplib::Client c = run.client();
+  EXPECT_EQ(trial(c, s)["ended"], "attention_failed");
+}
+
+TEST(StudyDefinitionServer, PassedChecksCompleteWithTheDefinitionsCodeAndQuestionnaire) {
+  Fixture f;
+  ServerOptions o = f.options();
+  o.completion_code.clear();
+  o.study_file = writeDefinition(f, "pass.xml", R"(<study>
+  <ranking/>
+  <forced-choice><attention-checks count="2" max-failures="1"/></forced-choice>
+  <questionnaire items="gender"/>
+  <completion code="DONE7" redirect="https://example.org/end?cc=CODE"/>
+</study>)");
+  Running run(o);
+  httplib::Client c = run.client();
+  const Session s = start(c);
+  json t = trial(c, s);
+  std::vector<std::string> kinds;
+  while (!t["done"]) {
+    kinds.push_back(t["kind"]);
+    int status = 0;
+    const json reply = answerTrial(c, s, t, true, &status);
+    ASSERT_EQ(status, 200) << reply.dump();
+    t = reply["next"];
+  }
+  // Practice, the ranking block first as written, then the forced choice with its checks.
+  ASSERT_EQ(kinds.size(), 1u + 4 + 11 + 2);
+  EXPECT_EQ(kinds[0], "practice");
+  for (int i = 1; i <= 4; ++i) EXPECT_EQ(kinds[i], "ranking") << i;
+  EXPECT_EQ(std::count(kinds.begin(), kinds.end(), "attention"), 2);
+  EXPECT_NE(kinds[5], "attention");  // never before the first forced-choice trial
+  EXPECT_EQ(t["completion_code"], "DONE7");
+  EXPECT_EQ(t["redirect"], "https://example.org/end?cc=DONE7");
+  EXPECT_EQ(t["questionnaire_items"], json::array({"gender"}));
+  json reply;
+  EXPECT_EQ(post(c, s, "/api/questionnaire", {{"age_range", "25-34"}}, &reply), 400);
+  EXPECT_EQ(post(c, s, "/api/questionnaire", {{"gender", "woman"}}, &reply), 200);
+  EXPECT_EQ(count(f.db, "SELECT count(*) FROM responses WHERE attention_passed = 1"), 2);
+  EXPECT_EQ(count(f.db, "SELECT count(*) FROM participants WHERE completed_at IS NOT NULL"), 1);
+  const json study = json::parse(c.Get("/api/study")->body);
+  EXPECT_EQ(study["blocks"], json::array({"ranking", "forced_choice"}));
+  EXPECT_EQ(study["attention_checks"], 2);
+  EXPECT_EQ(study["max_attention_failures"], 1);
+}
+
+TEST(StudyDefinitionServer, SlotHoldCountsFinishedAndRecentSessionsOnly) {
+  Fixture f;
+  auto now = std::make_shared<std::atomic<std::int64_t>>(1'800'000'000'000);  // ms
+  ServerOptions o = f.options();
+  o.lists = 2;
+  o.clock = [now] { return now->load(); };
+  constexpr std::int64_t kMin = 60'000;
+  const auto listOf = [&](const Session& s) {
+    return count(f.db, "SELECT list FROM sessions WHERE participant_id = '" + s.participant + "'");
+  };
+  Session a;
+  {
+    Running run(o);
+    httplib::Client c = run.client();
+    a = start(c);
+    const Session b = start(c);
+    EXPECT_EQ(listOf(a), 0);
+    EXPECT_EQ(listOf(b), 1);
+    *now += 50 * kMin;
+    const json t = trial(c, a);
+    ASSERT_EQ(post(c, a, "/api/event", {{"trial", t["index"]}, {"position", 0}, {"type", "play"}}),
+              200);     // a is active at 50 min
+    *now += 15 * kMin;  // 65 min: b (last active at 0) no longer holds its slot, a does
+    const Session c1 = start(c);
+    EXPECT_EQ(listOf(c1), 1);
+    const Session d = start(c);  // both lists hold one now
+    EXPECT_EQ(listOf(d), 0);
+    // a finishes at 65 min.
+    json tt = trial(c, a);
+    while (!tt["done"]) {
+      int status = 0;
+      const json reply = answerTrial(c, a, tt, true, &status);
+      ASSERT_EQ(status, 200);
+      tt = reply["next"];
+    }
+  }
+  // Much later, after a restart: only a's finished session holds a slot (list 0).
+  *now += 500 * kMin;
+  Running run(o);
+  httplib::Client c = run.client();
+  const Session e = start(c);
+  EXPECT_EQ(listOf(e), 1);
+  const json p = json::parse(c.Get("/admin/progress", bearer("admin-secret"))->body);
+  EXPECT_EQ(p["lists"][0]["held"], 1);
+  EXPECT_EQ(p["lists"][1]["held"], 1);  // e's
+  EXPECT_EQ(p["lists"][0]["participants"], 2);
+}
+
+TEST(StudyDefinitionServer, PracticeAndExamplesShowPairsOutsideTheParticipantsList) {
+  Fixture f;
+  ServerOptions o = f.options();
+  o.lists = 2;
+  Running run(o);
+  httplib::Client c = run.client();
+  for (int k = 0; k < 4; ++k) {
+    const Session s = start(c);
+    const auto ids = [&](const std::string& kind) {
+      std::set<std::string> out;
+      sqlite3* db = nullptr;
+      sqlite3_open_v2(f.db.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
+      sqlite3_stmt* st = nullptr;
+      sqlite3_prepare_v2(db,
+                         "SELECT j.value FROM trials t, json_each(t.stimulus_ids) j WHERE "
+                         "t.participant_id = ?1 AND t.kind = ?2",
+                         -1, &st, nullptr);
+      sqlite3_bind_text(st, 1, s.participant.c_str(), -1, SQLITE_TRANSIENT);
+      sqlite3_bind_text(st, 2, kind.c_str(), -1, SQLITE_TRANSIENT);
+      while (sqlite3_step(st) == SQLITE_ROW)
+        out.insert(reinterpret_cast<const char*>(sqlite3_column_text(st, 0)));
+      sqlite3_finalize(st);
+      sqlite3_close(db);
+      out.erase("u1-neutral");
+      out.erase("u2-neutral");
+      return out;
+    };
+    const std::set<std::string> main = ids("forced_choice"), practice = ids("practice");
+    ASSERT_EQ(main.size(), 6u);
+    ASSERT_EQ(practice.size(), 1u);
+    EXPECT_EQ(main.count(*practice.begin()), 0u) << *practice.begin();
+    const auto r = c.Get("/api/examples", bearer(s.token));
+    ASSERT_EQ(r->status, 200) << r->body;
+    const json ex = json::parse(r->body)["examples"];
+    ASSERT_EQ(ex.size(), 3u);  // spc, tmp, pwr
+    std::set<std::string> dims;
+    for (const json& e : ex) {
+      dims.insert(e["dimension"].get<std::string>());
+      EXPECT_FALSE(e["from_own_list"]);
+      ASSERT_EQ(e["clips"].size(), 2u);
+      // The second clip is the modified one: its dimension and direction as labelled, and not
+      // one of the participant's own pairs.
+      std::string modified;
+      for (const json& clip : f.manifest["clips"])
+        if ("/media/" + clip["sha256"].get<std::string>() + ".mp4" == e["clips"][1]["url"])
+          modified = clip["id"];
+      ASSERT_FALSE(modified.empty());
+      EXPECT_NE(modified.find("-" + e["dimension"].get<std::string>() + "-" +
+                              e["direction"].get<std::string>()),
+                std::string::npos)
+          << modified;
+      EXPECT_EQ(main.count(modified), 0u) << modified;
+      EXPECT_EQ(c.Get(e["clips"][1]["url"].get<std::string>().c_str())->status, 200);
+    }
+    EXPECT_EQ(dims, (std::set<std::string>{"spc", "tmp", "pwr"}));
+  }
+  EXPECT_EQ(c.Get("/api/examples")->status, 401);
+}
+
+TEST(StudyDefinitionServer, ADifferentDefinitionOverTheSameDatabaseIsRefused) {
+  Fixture f;
+  {
+    Running run(f.options());
+    httplib::Client c = run.client();
+    start(c);
+  }
+  const std::string before = dump(f.db);
+  ServerOptions two = f.options();
+  two.lists = 2;
+  ServerOptions file = f.options();
+  file.completion_code.clear();
+  file.study_file = writeDefinition(f, "other.xml", "<study><forced-choice/><ranking/></study>");
+  for (const ServerOptions& o : {two, file}) {
+    try {
+      StudyServer server(o);
+      ADD_FAILURE() << "a database of another definition was accepted";
+    } catch (const StudyError& e) {
+      EXPECT_EQ(e.subject(), f.db);
+      EXPECT_NE(e.message().find("was served with another study definition"), std::string::npos)
+          << e.what();
+    }
+    EXPECT_EQ(dump(f.db), before);
+  }
+  // The same definition (the same options) serves on.
+  Running run(f.options());
+  EXPECT_EQ(run.server().participantCount(), 1u);
+  EXPECT_EQ(count(f.db, "SELECT count(*) FROM runner_info WHERE key = 'definition_sha256'"), 1);
+}
+
+TEST(StudyDefinitionServer, OptionsThatClashWithTheDefinitionAreRefused) {
+  Fixture f;
+  const std::string with_set =
+      writeDefinition(f, "with-set.xml", "<study><stimuli dir=\"set\"/><ranking/></study>");
+  const std::string without = writeDefinition(f, "without.xml", "<study><ranking/></study>");
+  struct Clash {
+    std::function<void(ServerOptions&)> change;
+    const char* subject;
+  };
+  const Clash clashes[] = {
+      {[&](ServerOptions& o) { o.study_file = without, o.lists = 2; }, "--lists"},
+      {[&](ServerOptions& o) { o.study_file = without; }, "--completion-code"},
+      {[&](ServerOptions& o) {
+         o.study_file = without, o.completion_code.clear(), o.redirect = "https://x/CODE";
+       },
+       "--redirect"},
+      {[&](ServerOptions& o) { o.study_file = with_set, o.completion_code.clear(); }, "--stimuli"},
+      {[&](ServerOptions& o) {
+         o.study_file = without, o.completion_code.clear(), o.stimuli_dir.clear();
+       },
+       "--stimuli"},
+      {[&](ServerOptions& o) { o.stimuli_dir.clear(); }, "--stimuli"},
+  };
+  for (const Clash& k : clashes) {
+    ServerOptions o = f.options();
+    k.change(o);
+    try {
+      StudyServer server(o);
+      ADD_FAILURE() << k.subject << ": accepted";
+    } catch (const StudyError& e) {
+      EXPECT_EQ(e.subject(), k.subject) << e.what();
+    }
+  }
+  EXPECT_FALSE(fs::exists(f.db));
+  // A definition whose texts the pages do not know is refused when there are pages.
+  std::ofstream(fs::path(f.web) / "text-en.json") << R"({"consent_body": "x", "dimensions": {}})";
+  ServerOptions o = f.options();
+  o.completion_code.clear();
+  o.study_file = writeDefinition(
+      f, "texts.xml", "<study><ranking/><texts><text key=\"consent_bdy\">x</text></texts></study>");
+  try {
+    StudyServer server(o);
+    FAIL() << "an unknown text key was accepted";
+  } catch (const StudyError& e) {
+    EXPECT_NE(std::string(e.what()).find("'consent_bdy' is not a text of"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(StudyExport, TheFileExportIsTheAdminRoutesBytesAndBadInputFailsClearly) {
+  Fixture f;
+  Running run(f.options());
+  httplib::Client c = run.client();
+  const Session s = start(c, "?PROLIFIC_PID=pid%2C%22quoted%22&STUDY_ID=st");
+  for (int i = 0; i < 3; ++i) {
+    const json t = trial(c, s);
+    playAll(c, s, t);
+    ASSERT_EQ(post(c, s, "/api/answer", answerFor(t)), 200);
+  }
+  const std::string route = c.Get("/admin/export.csv", bearer("admin-secret"))->body;
+  EXPECT_EQ(exportResponsesCsvFile(f.db), route);
+  EXPECT_EQ(std::count(route.begin(), route.end(), '\n'), 4);
+  EXPECT_NE(route.find("\"pid,\"\"quoted\"\"\""), std::string::npos) << route;
+  // Bad input: each names the file; nothing is created beside it.
+  TempDir bad("gesturelab_export");
+  std::ofstream(bad.file("notes.txt")) << "not a database\n";
+  {
+    sqlite3* db = nullptr;
+    sqlite3_open(bad.file("empty.sqlite").c_str(), &db);
+    sqlite3_exec(db, "CREATE TABLE x(a)", nullptr, nullptr, nullptr);
+    sqlite3_close(db);
+  }
+  const std::pair<std::string, const char*> cases[] = {
+      {bad.file("missing.sqlite"), "no such file"},
+      {bad.file("notes.txt"), "not a SQLite database"},
+      {bad.file("empty.sqlite"), "not a study database (no participants table)"},
+      {bad.path().string(), "not a regular file"}};
+  const auto before = bad.entries();
+  for (const auto& [path, message] : cases) {
+    try {
+      exportResponsesCsvFile(path);
+      ADD_FAILURE() << path << ": accepted";
+    } catch (const StudyError& e) {
+      EXPECT_EQ(e.subject(), path);
+      EXPECT_NE(e.message().find(message), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(bad.entries(), before);
 }
 
 }  // namespace
