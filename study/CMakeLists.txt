@@ -18,4 +18,5 @@ add_library(gesturelab::study_runner ALIAS gesturelab_study_runner)
 target_include_directories(gesturelab_study_runner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gesturelab_study_runner PUBLIC gesturelab::study
                       PRIVATE SQLite::SQLite3 nlohmann_json::nlohmann_json PkgConfig::HTTPLIB
-                      OpenSSL::Crypto Threads::Threads gesturelab::options pugixml::pugixml)
+                      OpenSSL::Crypto Threads::Threads gesturelab::options pugixml::pugixml
+                      gesturelab::stimuli_manifest)

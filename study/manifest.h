@@ -1,8 +1,10 @@
 // The study runner's reading of a built stimulus set: its manifest.json (docs/formats.md section
-// 14, "Stimulus set: manifest.json", a contract: only the fields listed there are read, unknown
-// ones are ignored) and the files it lists. A set is accepted only whole: every field the runner
-// needs is present and of its documented type, ids are unique, every path is relative, free of
-// `..`, and names a regular file that lies inside the set directory after symlinks are resolved.
+// 14, "Stimulus set: manifest.json", a contract), parsed by stimuli's own reader
+// (stimuli/manifest.h readManifest, which checks the syntax and the fields' types), and the files
+// it lists. A set is accepted only whole: on top of the reader's checks, ids are valid and
+// unique, hashes are 64 hex digits, durations positive, roles, dimensions, directions and intents
+// of section 14's sets, and every path is relative, free of `..`, and names a regular file that
+// lies inside the set directory after symlinks are resolved.
 #pragma once
 
 #include <map>

@@ -25,7 +25,8 @@ def add(cid, utt, role, dim=None, dirn=None, intent=None):
     data = hashlib.sha256(cid.encode()).digest() * 100
     open(f"{d}/clips/{cid}.mp4", "wb").write(data)
     clips.append({"id": cid, "path": f"clips/{cid}.mp4", "sha256": hashlib.sha256(data).hexdigest(),
-                  "duration": 1.0, "utterance": utt, "expressivity": {}, "role": role,
+                  "duration": 1.0, "utterance": utt, "role": role,
+                  "expressivity": {k: 0 for k in ("oac", "spc", "tmp", "flt", "pwr", "rep")},
                   "dimension": dim, "direction": dirn, "intent": intent})
 for u in ("u1", "u2"):
     add(f"{u}-neutral", u, "neutral")
@@ -123,7 +124,9 @@ PY
 then ok; else bad "driving the API: $(cat "$T/drive.out")"; fi
 
 # The export command gives the admin route's bytes (while the server runs: through its WAL).
-curl -s -H "Authorization: Bearer adm" "${url%/}/admin/export.csv" >"$T/route.csv"
+python3 -c 'import sys, urllib.request
+req = urllib.request.Request(sys.argv[1], headers={"Authorization": "Bearer adm"})
+sys.stdout.buffer.write(urllib.request.urlopen(req).read())' "${url%/}/admin/export.csv" >"$T/route.csv"
 if "$BIN" study export --db "$DB" --out "$T/export.csv" >"$T/export.out" 2>&1; then
   cmp -s "$T/route.csv" "$T/export.csv" && ok || bad "study export differs from /admin/export.csv"
   [[ $(wc -l <"$T/export.csv") -gt 10 ]] && ok || bad "study export: too few rows"

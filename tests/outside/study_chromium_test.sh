@@ -23,7 +23,7 @@ for c in "${clips[@]}"; do
   j() { [[ -n "$1" ]] && echo "\"$1\"" || echo null; }
   intent=null
   [[ "$role" == strong || "$role" == slight || "$role" == inconsistent ]] && intent='"abrupt"'
-  entries+=("{\"id\":\"$id\",\"path\":\"clips/$id.mp4\",\"sha256\":\"$sha\",\"duration\":0.6,\"utterance\":\"u\",\"expressivity\":{},\"role\":\"$role\",\"dimension\":$(j "$dim"),\"direction\":$(j "$dir"),\"intent\":$intent}")
+  entries+=("{\"id\":\"$id\",\"path\":\"clips/$id.mp4\",\"sha256\":\"$sha\",\"duration\":0.6,\"utterance\":\"u\",\"expressivity\":{\"oac\":0.5,\"spc\":0,\"tmp\":0,\"flt\":0,\"pwr\":0,\"rep\":0},\"role\":\"$role\",\"dimension\":$(j "$dim"),\"direction\":$(j "$dir"),\"intent\":$intent}")
   i=$((i + 1))
 done
 (IFS=,; echo "{\"version\":1,\"clips\":[${entries[*]}],\"composites\":[]}") >"$T/set/manifest.json"

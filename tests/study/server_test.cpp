@@ -454,7 +454,8 @@ TEST(StudyServer, RefusesAMalformedSetAndADatabaseOfAnotherSet) {
     StudyServer server(f.options());
     FAIL() << "a malformed manifest was accepted";
   } catch (const StudyError& e) {
-    EXPECT_NE(std::string(e.what()).find("manifest.json: clips[0].id"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("manifest.json: clip 3 field 'id' is not a string"),
+              std::string::npos)
         << e.what();
   }
   EXPECT_FALSE(fs::exists(f.db));
