@@ -100,27 +100,6 @@ std::vector<PlannedGesture> matchCandidates(const Apml& apml, const SpeechTiming
   return candidates;
 }
 
-// Step 2, selection by hand availability: drops the candidates (sorted by stroke end) that
-// cannot be performed. A hand is busy until the previous stroke end plus the minimal hold; the
-// next stroke must start after it with a minimal preparation (judged on the generic timing; the
-// MotorPlanner shortens a slower stroke that would not fit). Earlier gestures win (they are
-// already under way).
-std::vector<PlannedGesture> selectByHandAvailability(std::vector<PlannedGesture> candidates) {
-  std::vector<PlannedGesture> selected;
-  std::array<double, 2> busy_until{0.0, 0.0};
-  for (PlannedGesture& g : candidates) {
-    const double stroke_start = g.stroke_end - g.nominal_stroke_duration;
-    bool fits = stroke_start >= kMinPreparation * 0.5;
-    for (int s = 0; s < 2; ++s)
-      if (g.uses[s] && stroke_start < busy_until[s] + kMinPreparation) fits = false;
-    if (!fits) continue;
-    for (int s = 0; s < 2; ++s)
-      if (g.uses[s]) busy_until[s] = g.stroke_end + kMinHold;
-    selected.push_back(std::move(g));
-  }
-  return selected;
-}
-
 // Whether a repeat of g's stroke with amplitude f, ending at t (s), has time for its return and
 // stroke after `prev` (s) plus the minimal hold; with `generic`, on the agent's generic timing
 // (spc = tmp = 0).
@@ -138,31 +117,141 @@ bool repeatFits(const PlannedGesture& g, double t, double prev, double f, const 
   return t - need >= prev + kMinHold;
 }
 
-// Step 3a, superposition of beats (§5.1: "a beat superimposed onto the post-stroke hold of the
-// deictic gesture"): each beat that directly follows gesture i on the same hand(s) within the
-// horizon is removed from `gestures` and returned as a repetition of gesture i's stroke, with the
-// largest amplitude of kRepeatAmplitudes that fits in time; the first beat that fits none stops
-// the superposition. Like the choice of gestures, this is decided on the generic timing (the
-// MotorPlanner squeezes a slower repeat into the time there is).
-std::vector<Repetition> superimposeBeats(std::vector<PlannedGesture>& gestures, int i,
-                                         double horizon, const PlanSettings& ps) {
-  const PlannedGesture& g = gestures[i];
+// The hand time a gesture performed on its own needs, seconds: from a minimal preparation before
+// its stroke (on the generic timing) to the minimal hold after its stroke end. Two gestures
+// sharing a hand can both be performed iff their spans do not overlap.
+struct Span {
+  double from = 0, to = 0;
+};
+
+Span ownSpan(const PlannedGesture& g) {
+  return {g.stroke_end - g.nominal_stroke_duration - kMinPreparation, g.stroke_end + kMinHold};
+}
+
+bool overlaps(const Span& a, const Span& b) { return a.from < b.to && b.from < a.to; }
+
+bool shareHand(const std::array<bool, 2>& a, const std::array<bool, 2>& b) {
+  return (a[0] && b[0]) || (a[1] && b[1]);
+}
+
+// What the selection decided for one candidate.
+constexpr int kRejected = -2;  // not performed
+constexpr int kOwn = -1;       // performed as a gesture of its own
+// (a value >= 0: superimposed on that candidate's gesture as a repetition of its stroke)
+
+// Steps 2 and 3a, which gestures are performed and which beats are superimposed (docs/design.md
+// "Selection by importance"). The candidates (sorted by stroke end) are decided one at a time in
+// order of importance: the lowest intensity first (the tag an agent of the least activation
+// already performs), ties by stroke end, then tag order. Each decision is final, and a later
+// (less important) candidate must leave every earlier one as decided:
+//  - It must fit as a gesture of its own: its span (ownSpan) overlaps no decided gesture or beat
+//    on its hands, and its stroke starts at least half a minimal preparation after the start.
+//    This holds for a superimposed beat too, so that rep = -1 can always perform it on its own.
+//  - A beat (§5.1: "a beat superimposed onto the post-stroke hold of the deictic gesture") whose
+//    hands the gesture g before it on those hands also uses, within the horizon after g's stroke
+//    end, with nothing else on g's hands from g's stroke end to the beat's hold, and whose repeat
+//    of g's stroke fits (repeatFits, the smallest amplitude of kRepeatAmplitudes) after the
+//    previous stroke end of g and before g's next superimposed beat, is superimposed on g: a
+//    repetition of g's stroke, not a gesture of its own.
+//  - Otherwise it is performed on its own if its span also stays clear of the superimposed
+//    repetitions of every gesture on its hands (from that gesture's stroke end to its last
+//    superimposed beat's hold); else it is not performed.
+// Raising oac only appends candidates to the end of this order, so every decision taken at a
+// lower activation is taken again: the gestures performed at one oac are performed at every
+// higher one, and their number never falls as oac rises. Like the choice of repeats, this is
+// decided on the generic timing (the MotorPlanner shortens a slower stroke that would not fit).
+// Returns, per candidate, kRejected, kOwn or the index of the gesture it is superimposed on.
+std::vector<int> selectByImportance(const std::vector<PlannedGesture>& c, double horizon,
+                                    const PlanSettings& ps) {
+  const int n = static_cast<int>(c.size());
+  std::vector<int> order(n);
+  for (int i = 0; i < n; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return c[a].intensity < c[b].intensity; });
+  std::vector<int> decision(n, kRejected);
+  const double smallest = kRepeatAmplitudes.back();
+  // The hands a decided candidate occupies: its own, or for a superimposed beat its gesture's.
+  auto handsOf = [&](int j) { return decision[j] >= 0 ? c[decision[j]].uses : c[j].uses; };
+  // The span of gesture h's superimposed repetitions, or an empty one if it has none.
+  auto repetitionSpan = [&](int h) {
+    Span s{c[h].stroke_end, c[h].stroke_end};
+    for (int j = 0; j < n; ++j)
+      if (decision[j] == h) s.to = std::max(s.to, c[j].stroke_end + kMinHold);
+    return s;
+  };
+  // Whether candidate b (a beat that fits on its own) can be superimposed on gesture h.
+  auto superimposable = [&](int b, int h) {
+    const PlannedGesture& g = c[h];
+    const double t = c[b].stroke_end;
+    if ((c[b].uses[0] && !g.uses[0]) || (c[b].uses[1] && !g.uses[1])) return false;
+    if (t <= g.stroke_end + kEps || t > g.stroke_end + horizon + kEps) return false;
+    const Span held{g.stroke_end, t + kMinHold};
+    double prev = g.stroke_end, next = -1;
+    for (int j = 0; j < n; ++j) {
+      if (decision[j] == kRejected || j == h) continue;
+      if (decision[j] == h) {
+        const double tj = c[j].stroke_end;
+        if (tj < t) prev = std::max(prev, tj);
+        if (tj > t && (next < 0 || tj < next)) next = tj;
+        continue;
+      }
+      if (!shareHand(handsOf(j), g.uses)) continue;
+      if (overlaps(ownSpan(c[j]), held)) return false;
+      if (decision[j] == kOwn && overlaps(repetitionSpan(j), held)) return false;
+    }
+    if (!repeatFits(g, t, prev, smallest, ps, true)) return false;
+    return next < 0 || repeatFits(g, next, t, smallest, ps, true);
+  };
+  for (int i : order) {
+    const PlannedGesture& g = c[i];
+    const Span own = ownSpan(g);
+    bool fits = g.stroke_end - g.nominal_stroke_duration >= kMinPreparation * 0.5;
+    for (int j = 0; j < n && fits; ++j)
+      if (decision[j] != kRejected && shareHand(c[j].uses, g.uses) && overlaps(ownSpan(c[j]), own))
+        fits = false;
+    if (!fits) continue;
+    if (isBeat(*g.prototype) && horizon > 0.0) {
+      // The gesture before it on its hands: the latest performed one whose stroke ends earlier.
+      int before = -1;
+      for (int j = 0; j < n; ++j)
+        if (decision[j] == kOwn && shareHand(c[j].uses, g.uses) &&
+            c[j].stroke_end < g.stroke_end - kEps &&
+            (before < 0 || c[j].stroke_end > c[before].stroke_end))
+          before = j;
+      if (before >= 0 && superimposable(i, before)) {
+        decision[i] = before;
+        continue;
+      }
+    }
+    bool clear = true;
+    for (int j = 0; j < n && clear; ++j)
+      if (decision[j] == kOwn && shareHand(c[j].uses, g.uses) && overlaps(repetitionSpan(j), own))
+        clear = false;
+    if (clear) decision[i] = kOwn;
+  }
+  return decision;
+}
+
+// The superimposed beats of gesture h (candidates whose decision is h), as repetitions of its
+// stroke in time order, each with the largest amplitude of kRepeatAmplitudes whose return and
+// stroke fit after the previous stroke end (selectByImportance made sure the smallest does),
+// scaled for the repetition setting.
+std::vector<Repetition> superimposedOn(const std::vector<PlannedGesture>& c,
+                                       const std::vector<int>& decision, int h,
+                                       const PlanSettings& ps) {
   std::vector<Repetition> superimposed;
-  while (i + 1 < static_cast<int>(gestures.size())) {
-    const PlannedGesture& b = gestures[i + 1];
-    const bool same_hands = (!b.uses[0] || g.uses[0]) && (!b.uses[1] || g.uses[1]);
-    if (!isBeat(*b.prototype) || !same_hands || b.stroke_end > g.stroke_end + horizon + kEps) break;
-    const double prev = superimposed.empty() ? g.stroke_end : superimposed.back().t;
-    double amplitude = 0;
+  double prev = c[h].stroke_end;
+  for (int j = 0; j < static_cast<int>(c.size()); ++j) {  // c is in stroke-end order
+    if (decision[j] != h) continue;
+    double amplitude = kRepeatAmplitudes.back();
     for (double f : kRepeatAmplitudes) {
-      if (repeatFits(g, b.stroke_end, prev, f, ps, true)) {
+      if (repeatFits(c[h], c[j].stroke_end, prev, f, ps, true)) {
         amplitude = f;
         break;
       }
     }
-    if (amplitude == 0) break;
-    superimposed.push_back({b.stroke_end, repetitionAmplitude(amplitude, ps.expr.rep)});
-    gestures.erase(gestures.begin() + i + 1);
+    superimposed.push_back({c[j].stroke_end, repetitionAmplitude(amplitude, ps.expr.rep)});
+    prev = c[j].stroke_end;
   }
   return superimposed;
 }
@@ -345,18 +434,23 @@ GesturePlan planGestures(const Apml& apml, const SpeechTiming& speech, const Lex
   GesturePlan plan;
   plan.retract_threshold = retractThreshold(agent, expr.flt);
   plan.horizon = repetitionHorizon(agent, expr.rep);
-  plan.gestures = selectByHandAvailability(matchCandidates(apml, speech, lexicon, ps));
+  std::vector<PlannedGesture> candidates = matchCandidates(apml, speech, lexicon, ps);
+  const std::vector<int> decision = selectByImportance(candidates, plan.horizon, ps);
+  std::vector<std::vector<Repetition>> superimposed;
+  for (int i = 0; i < static_cast<int>(candidates.size()); ++i) {
+    if (decision[i] != kOwn) continue;
+    superimposed.push_back(superimposedOn(candidates, decision, i, ps));
+    plan.gestures.push_back(std::move(candidates[i]));
+  }
   const KeyPose rest_pose[2] = {
       concretize(lexicon.rest(), Side::Right, agent, expr, true).frames.at(0),
       concretize(lexicon.rest(), Side::Left, agent, expr, true).frames.at(0)};
-  // Step 3, repetition by stroke expansion (§5.3), gesture by gesture.
+  // Step 3b, repetition by stroke expansion (§5.3), gesture by gesture.
   if (plan.horizon > 0.0) {
     const std::vector<bool> accented = accentedWords(apml, speech);
     for (int i = 0; i < static_cast<int>(plan.gestures.size()); ++i) {
-      const std::vector<Repetition> superimposed =
-          superimposeBeats(plan.gestures, i, plan.horizon, ps);
       const double limit = repetitionLimit(plan.gestures, i, plan.horizon);
-      expandStroke(plan.gestures[i], superimposed, limit, speech, accented, ps);
+      expandStroke(plan.gestures[i], superimposed[i], limit, speech, accented, ps);
     }
   }
   scheduleRests(plan, rest_pose, ps);

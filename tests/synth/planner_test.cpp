@@ -73,6 +73,73 @@ TEST(ActivationFilter, PaperExampleDeicticOnYou) {
   }
 }
 
+// The tags whose gestures are performed (superimposed beats are repetitions, not gestures).
+std::set<int> performedTags(const GesturePlan& plan) {
+  std::set<int> tags;
+  for (const PlannedGesture& g : plan.gestures) tags.insert(g.tag);
+  return tags;
+}
+
+TEST(GesturePlanner, RaisingActivationNeverDropsAGesture) {
+  // docs/design.md "Selection by importance": a gesture performed at one oac is performed at
+  // every higher one, so the number of gestures never falls as oac rises — for every built-in
+  // utterance, at every repetition horizon and power (which change what fits). The grid holds
+  // every step of 0.025 and each tag's own intensity, where a gesture first becomes possible.
+  // (Deciding in time order failed this on the weekend utterance: at oac 0.6 the beat on
+  // "weekend" took the hand the round object on "cake" needed.)
+  for (const std::string& name : testing::builtinUtteranceNames()) {
+    const auto& u = utterance(name);
+    std::set<double> grid;
+    for (int k = 1; k <= 40; ++k) grid.insert(k * 0.025);
+    for (const ApmlTag& tag : u.apml.tags)
+      if (tag.intensity > 0) grid.insert(tag.intensity);
+    for (double rep : {-1.0, 0.0, 1.0}) {
+      for (double pwr : {0.0, 1.0}) {
+        Expressivity e = defaultAgent().defaults;
+        e.rep = rep;
+        e.pwr = pwr;
+        std::set<int> before;
+        double before_oac = 0;
+        for (double oac : grid) {
+          e.oac = oac;
+          const std::set<int> now =
+              performedTags(planGestures(u.apml, u.speech, builtinLexicon(), defaultAgent(), e));
+          for (int tag : before)
+            EXPECT_EQ(now.count(tag), 1u)
+                << name << " rep " << rep << " pwr " << pwr << ": the gesture of tag " << tag
+                << " is performed at oac " << before_oac << " but not at " << oac;
+          before = now;
+          before_oac = oac;
+        }
+      }
+    }
+  }
+}
+
+TEST(GesturePlanner, TheMoreImportantTagKeepsTheHand) {
+  // Two tags with the same affiliate need the same hand at the same time: the one with the lower
+  // intensity is performed, at every oac that admits both (short_offer: the offer at 0.3, the
+  // deictic on the same "you" at 0.5; weekend: the deictic to herself on "really" at 0.2, the
+  // suggestion's offer at 0.5).
+  struct Row {
+    const char* utterance;
+    const char* kept;
+    const char* dropped;
+  };
+  for (const Row& r : {Row{"short_offer", "metaphoric_offer", "deictic_you"},
+                       Row{"weekend", "deictic_self", "metaphoric_offer"}}) {
+    const auto& u = utterance(r.utterance);
+    for (double oac : {0.5, 0.75, 1.0}) {
+      const GesturePlan plan =
+          planGestures(u.apml, u.speech, builtinLexicon(), defaultAgent(), withOac(oac));
+      ASSERT_FALSE(plan.gestures.empty()) << r.utterance << " oac " << oac;
+      EXPECT_EQ(plan.gestures.front().prototype->name, r.kept) << r.utterance << " oac " << oac;
+      for (const PlannedGesture& g : plan.gestures)
+        EXPECT_NE(g.prototype->name, r.dropped) << r.utterance << " oac " << oac;
+    }
+  }
+}
+
 TEST(MotorPlanner, FittsLawAsDesigned) {
   AgentProfile agent = defaultAgent();
   agent.fitts_a = 0.05;

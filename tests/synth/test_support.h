@@ -26,7 +26,8 @@ inline const AgentProfile& defaultAgent() {
 }
 
 inline const std::vector<std::string>& builtinUtteranceNames() {
-  static const std::vector<std::string> names = {"gurley_brown", "fig2", "short_offer"};
+  static const std::vector<std::string> names = {"gurley_brown", "fig2", "short_offer", "weekend",
+                                                 "small_box"};
   return names;
 }
 
