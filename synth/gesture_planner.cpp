@@ -250,7 +250,8 @@ std::vector<Repetition> superimposedOn(const std::vector<PlannedGesture>& c,
         break;
       }
     }
-    superimposed.push_back({c[j].stroke_end, repetitionAmplitude(amplitude, ps.expr.rep)});
+    superimposed.push_back(
+        {c[j].stroke_end, repetitionAmplitude(amplitude, ps.expr.rep), c[j].tag});
     prev = c[j].stroke_end;
   }
   return superimposed;

@@ -133,6 +133,7 @@ RepeatTiming repeatTiming(const GestureKeys& g, double amplitude, const AgentPro
 struct Repetition {
   double t = 0;  // seconds, on a stressed syllable
   double amplitude = 1.0;
+  int beat_tag = -1;  // a superimposed beat's tag (index into Apml::tags); -1 for stroke expansion
 };
 
 struct PlannedGesture {

@@ -321,6 +321,44 @@ TEST(GesturePlanner, BeatIsSuperimposedOnTheDeicticHold) {
   }
 }
 
+TEST(GesturePlanner, NegativeRepetitionSeparatesEverySuperimposedBeat) {
+  // §5.3 "By increasing or decreasing the repetition parameter, we can encourage or discourage
+  // such superposition": every beat superimposed at rep >= 0 is a gesture of its own at rep = -1,
+  // with its stroke end on its affiliate's stress, on every built-in utterance, at the neutral and
+  // the highest activation.
+  int superimposed_beats = 0;
+  for (const std::string& name : testing::builtinUtteranceNames()) {
+    const auto& u = utterance(name);
+    for (double oac : {defaultAgent().defaults.oac, 1.0}) {
+      Expressivity separate = withOac(oac);
+      separate.rep = -1.0;
+      const GesturePlan apart =
+          planGestures(u.apml, u.speech, builtinLexicon(), defaultAgent(), separate);
+      for (double rep : {0.0, 0.5, 1.0}) {
+        Expressivity e = withOac(oac);
+        e.rep = rep;
+        const GesturePlan plan =
+            planGestures(u.apml, u.speech, builtinLexicon(), defaultAgent(), e);
+        for (const PlannedGesture& g : plan.gestures) {
+          for (const Repetition& r : g.repetitions) {
+            if (r.beat_tag < 0) continue;
+            ++superimposed_beats;
+            const ApmlTag& tag = u.apml.tags.at(r.beat_tag);
+            EXPECT_DOUBLE_EQ(r.t, u.speech.words.at(tag.last_word).stress_time) << name;
+            bool own = false;
+            for (const PlannedGesture& b : apart.gestures)
+              own = own || (b.tag == r.beat_tag && isBeat(*b.prototype) && b.stroke_end == r.t);
+            EXPECT_TRUE(own) << name << " oac " << oac << ": the beat on '"
+                             << u.speech.words[tag.last_word].text << "' superimposed at rep "
+                             << rep << " is no gesture of its own at rep -1";
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(superimposed_beats, 0) << "no built-in utterance superimposes a beat";
+}
+
 TEST(MotorPlanner, TracksAreOrderedAndGesturesDoNotOverlapOnAHand) {
   for (const std::string& name : testing::builtinUtteranceNames()) {
     const auto& u = utterance(name);
