@@ -7,6 +7,7 @@
 #include <poll.h>
 #include <signal.h>
 #include <sys/random.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,7 +18,6 @@
 #include <cstring>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <map>
 #include <mutex>
@@ -143,6 +143,22 @@ void sendError(httplib::Response& res, int status, const std::string& code,
   sendJson(res, status, json{{"error", code}, {"message", message}});
 }
 
+// A file being served: its descriptor (closed with the last copy of the provider) and the buffer
+// each piece is read into. pread() at the piece's offset needs no seek, and kMediaPieceBytes per
+// piece (rather than httplib's 4 KiB or a stream's 64 KiB) keeps the system calls per megabyte
+// few: the bench's media figure.
+struct OpenFile {
+  int fd = -1;
+  std::vector<char> buffer;
+  explicit OpenFile(const std::string& path)
+      : fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC)), buffer(kMediaPieceBytes) {}
+  ~OpenFile() {
+    if (fd >= 0) ::close(fd);
+  }
+  OpenFile(const OpenFile&) = delete;
+  OpenFile& operator=(const OpenFile&) = delete;
+};
+
 // A file's bytes served by a content provider (so httplib applies Range to it: 206 and
 // Content-Range for a satisfiable range, 416 otherwise).
 void sendFile(const httplib::Request& req, httplib::Response& res, const std::string& path,
@@ -166,8 +182,8 @@ void sendFile(const httplib::Request& req, httplib::Response& res, const std::st
       return;
     }
   }
-  auto file = std::make_shared<std::ifstream>(path, std::ios::binary);
-  if (!*file) {
+  auto file = std::make_shared<OpenFile>(path);
+  if (file->fd < 0) {
     sendError(res, 404, "not_found", "cannot read the file");
     return;
   }
@@ -175,14 +191,14 @@ void sendFile(const httplib::Request& req, httplib::Response& res, const std::st
   res.set_header("Accept-Ranges", "bytes");
   res.set_content_provider(static_cast<std::size_t>(size), mime,
                            [file](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
-                             char buf[64 * 1024];
-                             file->clear();
-                             file->seekg(static_cast<std::streamoff>(offset));
-                             const std::size_t n = std::min(length, sizeof buf);
-                             file->read(buf, static_cast<std::streamsize>(n));
-                             const auto got = static_cast<std::size_t>(file->gcount());
-                             if (got == 0) return false;
-                             return sink.write(buf, got);
+                             const std::size_t n = std::min(length, file->buffer.size());
+                             ssize_t got;
+                             do {
+                               got = ::pread(file->fd, file->buffer.data(), n,
+                                             static_cast<off_t>(offset));
+                             } while (got < 0 && errno == EINTR);
+                             if (got <= 0) return false;
+                             return sink.write(file->buffer.data(), static_cast<std::size_t>(got));
                            });
 }
 
@@ -264,9 +280,10 @@ struct StudyServer::Impl {
     std::vector<std::function<void()>> store_ops, rdb_ops;
     bool done = false;
     std::string error;
+    std::condition_variable cv;  // notified (with commit_mu) when done
   };
   std::mutex commit_mu;
-  std::condition_variable commit_cv;
+  std::condition_variable work_cv;  // the committer waits here for a batch (or stopping)
   std::shared_ptr<Batch> pending;
   bool stopping = false;
   std::atomic<bool> broken{false};
@@ -285,6 +302,7 @@ struct StudyServer::Impl {
   std::mutex log_mu;
   httplib::Server http;
   int port = 0;
+  int listen_fd = -1;  // the listening socket (owned by http), seen in its socket options
 
   explicit Impl(ServerOptions o) : opt(std::move(o)) {
     set = loadStimulusSet(opt.stimuli_dir);
@@ -305,6 +323,13 @@ struct StudyServer::Impl {
                          : (http.bind_to_port(opt.host, opt.port) ? opt.port : -1);
     if (port < 0)
       throw StudyError(opt.host + ":" + std::to_string(opt.port), "cannot bind the address");
+    // httplib listens with a backlog of 5: under a burst of new connections (200 participants,
+    // or keep-alive connections closed and reopened) the kernel then drops SYNs and the client
+    // retries after 1 s, which is most of the latency tail. Calling listen() again on the
+    // listening socket sets its backlog (Linux; capped by net.core.somaxconn).
+    if (listen_fd >= 0 && ::listen(listen_fd, kListenBacklog) != 0)
+      throw StudyError(opt.host + ":" + std::to_string(port),
+                       std::string("cannot listen: ") + std::strerror(errno));
   }
 
   void openDatabase() {
@@ -343,7 +368,7 @@ struct StudyServer::Impl {
       std::lock_guard<std::mutex> lock(commit_mu);
       stopping = true;
     }
-    commit_cv.notify_all();
+    work_cv.notify_one();
     if (committer.joinable()) committer.join();
   }
 
@@ -353,14 +378,14 @@ struct StudyServer::Impl {
     if (!pending) pending = std::make_shared<Batch>();
     if (store_op) pending->store_ops.push_back(std::move(store_op));
     if (rdb_op) pending->rdb_ops.push_back(std::move(rdb_op));
-    commit_cv.notify_all();
+    work_cv.notify_one();
     return pending;
   }
 
   // Waits (without mu) until the batch committed; false (and a 500 sent) when it failed.
   bool committed(const std::shared_ptr<Batch>& b, httplib::Response& res) {
     std::unique_lock<std::mutex> lock(commit_mu);
-    commit_cv.wait(lock, [&] { return b->done; });
+    b->cv.wait(lock, [&] { return b->done; });
     if (b->error.empty()) return true;
     sendError(res, 500, "internal", "the database refused the write: " + b->error);
     return false;
@@ -369,7 +394,7 @@ struct StudyServer::Impl {
   void commitLoop() {
     std::unique_lock<std::mutex> lock(commit_mu);
     while (true) {
-      commit_cv.wait(lock, [&] { return pending != nullptr || stopping; });
+      work_cv.wait(lock, [&] { return pending != nullptr || stopping; });
       if (!pending) return;
       const std::shared_ptr<Batch> b = std::move(pending);
       pending.reset();
@@ -390,7 +415,7 @@ struct StudyServer::Impl {
       }
       lock.lock();
       b->done = true;
-      commit_cv.notify_all();
+      b->cv.notify_all();
     }
   }
 
@@ -576,7 +601,20 @@ struct StudyServer::Impl {
   }
 
   void routes() {
+    // One worker per connection for the connection's whole keep-alive life (httplib's model):
+    // kWorkerThreads covers every participant's connection at the benchmark's 200, so none waits
+    // in the queue for a kept-alive connection to close.
     http.new_task_queue = [] { return new httplib::ThreadPool(kWorkerThreads); };
+    // Nagle's algorithm holds a response's second write (httplib writes the head, then the body)
+    // until the client acknowledges the first, and the client delays that acknowledgement by up
+    // to 40 ms: the median answer took 45 ms instead of 4 in the paced benchmark. Browsers set
+    // TCP_NODELAY on their side too.
+    http.set_tcp_nodelay(true);
+    http.set_socket_options([this](int sock) {
+      httplib::default_socket_options(sock);
+      listen_fd = sock;  // the listening socket: the only one the server's options are set on
+    });
+
     http.set_payload_max_length(kMaxBodyBytes);
     http.set_read_timeout(kReadTimeoutS, 0);
     http.set_keep_alive_timeout(kKeepAliveTimeoutS);

@@ -14,15 +14,17 @@
 namespace gesturelab::study {
 
 // The limits, each in one place (docs/study-runner.md, "Limits").
-inline constexpr std::size_t kMaxBodyBytes = 16 * 1024;    // a request body larger is 413
-inline constexpr std::size_t kMaxFieldChars = 256;         // query parameters, answer strings
-inline constexpr std::size_t kMaxDetailChars = 2000;       // an event's free text
-inline constexpr int kReadTimeoutS = 10;                   // a client that sends nothing more
-inline constexpr int kKeepAliveTimeoutS = 2;               // an idle keep-alive connection
-inline constexpr int kWorkerThreads = 64;                  // connections served at once
-inline constexpr double kDefaultRateLimit = 100;           // requests/s per client address
-inline constexpr double kRateBurstSeconds = 2;             // the bucket holds this many seconds
-inline constexpr std::size_t kMaxTrackedClients = 100000;  // rate-limit buckets kept
+inline constexpr std::size_t kMaxBodyBytes = 16 * 1024;      // a request body larger is 413
+inline constexpr std::size_t kMaxFieldChars = 256;           // query parameters, answer strings
+inline constexpr std::size_t kMaxDetailChars = 2000;         // an event's free text
+inline constexpr int kReadTimeoutS = 10;                     // a client that sends nothing more
+inline constexpr int kKeepAliveTimeoutS = 2;                 // an idle keep-alive connection
+inline constexpr int kWorkerThreads = 256;                   // connections served at once
+inline constexpr int kListenBacklog = 1024;                  // connections waiting to be accepted
+inline constexpr std::size_t kMediaPieceBytes = 256 * 1024;  // a file is sent in pieces this big
+inline constexpr double kDefaultRateLimit = 100;             // requests/s per client address
+inline constexpr double kRateBurstSeconds = 2;               // the bucket holds this many seconds
+inline constexpr std::size_t kMaxTrackedClients = 100000;    // rate-limit buckets kept
 inline constexpr const char* kDefaultRedirect =
     "https://app.prolific.com/submissions/complete?cc=CODE";
 
