@@ -1,7 +1,6 @@
 #include "study/store.h"
 
 #include <fcntl.h>
-#include <sqlite3.h>
 #include <stdio.h>
 #include <unistd.h>
 
@@ -12,6 +11,7 @@
 #include <utility>
 
 #include "study/error.h"
+#include "study/sqlite.h"
 
 namespace gesturelab::study {
 namespace {
@@ -83,112 +83,51 @@ CREATE TABLE simulation_ranking(
   PRIMARY KEY(intent, role));
 )sql";
 
-struct DbClose {
-  void operator()(sqlite3* db) const { sqlite3_close_v2(db); }
-};
-struct StmtFinalize {
-  void operator()(sqlite3_stmt* s) const { sqlite3_finalize(s); }
-};
-using Db = std::unique_ptr<sqlite3, DbClose>;
-using Stmt = std::unique_ptr<sqlite3_stmt, StmtFinalize>;
-
 std::string json(const std::vector<std::string>& v) { return nlohmann::json(v).dump(); }
 
 }  // namespace
 
 struct Store::Impl {
-  std::string path;
   Db db;
-  Stmt participant, trial, response, completed, stimulus, expectation, ranking_expectation, info;
-  bool in_transaction = false;
+  Statement participant, trial, response, completed, stimulus, expectation, ranking_expectation,
+      info;
 
-  [[noreturn]] void fail(const std::string& what) const {
-    throw StudyError(path, what + ": " + sqlite3_errmsg(db.get()));
-  }
-
-  void exec(const char* sql) {
-    char* err = nullptr;
-    if (sqlite3_exec(db.get(), sql, nullptr, nullptr, &err) != SQLITE_OK) {
-      const std::string msg = err != nullptr ? err : sqlite3_errmsg(db.get());
-      sqlite3_free(err);
-      throw StudyError(
-          path, std::string("cannot run '") + std::string(sql).substr(0, 40) + "...': " + msg);
-    }
-  }
-
-  Stmt prepare(const char* sql) {
-    sqlite3_stmt* s = nullptr;
-    if (sqlite3_prepare_v3(db.get(), sql, -1, SQLITE_PREPARE_PERSISTENT, &s, nullptr) != SQLITE_OK)
-      fail(std::string("cannot prepare '") + sql + "'");
-    return Stmt(s);
-  }
+  explicit Impl(Db d) : db(std::move(d)) {}
 
   int userVersion() {
-    Stmt s = prepare("PRAGMA user_version");
-    if (sqlite3_step(s.get()) != SQLITE_ROW) fail("cannot read PRAGMA user_version");
-    return sqlite3_column_int(s.get(), 0);
-  }
-
-  void configure() {
-    sqlite3_extended_result_codes(db.get(), 1);
-    sqlite3_busy_timeout(db.get(), kBusyTimeoutMs);
-    exec("PRAGMA journal_mode=WAL");
-    exec("PRAGMA synchronous=FULL");
-    exec("PRAGMA foreign_keys=ON");
+    Statement s = db.prepare("PRAGMA user_version", true);
+    if (s.step() != Statement::Step::kRow) db.fail("cannot read PRAGMA user_version");
+    return static_cast<int>(s.int64(0));
   }
 
   void prepareAll() {
-    participant = prepare(
+    participant = db.prepare(
         "INSERT INTO participants(id, external_id, seed, created_at, completed_at) "
-        "VALUES(?1, ?2, ?3, ?4, ?5)");
-    trial = prepare(
+        "VALUES(?1, ?2, ?3, ?4, ?5)",
+        true);
+    trial = db.prepare(
         "INSERT INTO trials(participant_id, idx, kind, stimulus_ids, correct_dimension, "
-        "correct_direction, intent) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7)");
-    response = prepare(
+        "correct_direction, intent) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7)",
+        true);
+    response = db.prepare(
         "INSERT INTO responses(participant_id, trial_idx, answered_at, rt_ms, dimension, "
         "direction, ranking, plays, attention_passed) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9) "
-        "ON CONFLICT(participant_id, trial_idx) DO NOTHING");
-    completed = prepare("UPDATE participants SET completed_at = ?2 WHERE id = ?1");
-    stimulus = prepare(
+        "ON CONFLICT(participant_id, trial_idx) DO NOTHING",
+        true);
+    completed = db.prepare("UPDATE participants SET completed_at = ?2 WHERE id = ?1", true);
+    stimulus = db.prepare(
         "INSERT INTO stimuli(id, kind, utterance, role, dimension, direction, intent, members) "
-        "VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
-    expectation = prepare(
+        "VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
+        true);
+    expectation = db.prepare(
         "INSERT INTO simulation_expectations(dimension, expected_rate, expected_direction_rate) "
-        "VALUES(?1, ?2, ?3)");
-    ranking_expectation = prepare(
+        "VALUES(?1, ?2, ?3)",
+        true);
+    ranking_expectation = db.prepare(
         "INSERT INTO simulation_ranking(intent, role, worth, expected_mean_rank, "
-        "expected_first_share) VALUES(?1, ?2, ?3, ?4, ?5)");
-    info = prepare("INSERT OR REPLACE INTO simulation_info(key, value) VALUES(?1, ?2)");
-  }
-
-  // Binding helpers: index is 1-based, as in SQLite.
-  void bind(sqlite3_stmt* s, int i, const std::string& v) {
-    sqlite3_bind_text(s, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
-  }
-  void bind(sqlite3_stmt* s, int i, std::int64_t v) { sqlite3_bind_int64(s, i, v); }
-  void bind(sqlite3_stmt* s, int i, double v) { sqlite3_bind_double(s, i, v); }
-  template <class T>
-  void bind(sqlite3_stmt* s, int i, const std::optional<T>& v) {
-    if (v) {
-      bind(s, i, *v);
-    } else {
-      sqlite3_bind_null(s, i);
-    }
-  }
-
-  // Steps a bound insert or update to completion and resets it; returns the rows changed.
-  int run(Stmt& s, const std::string& row) {
-    const int rc = sqlite3_step(s.get());
-    const int changed = sqlite3_changes(db.get());
-    if (rc != SQLITE_DONE) {
-      const std::string msg = sqlite3_errmsg(db.get());
-      sqlite3_reset(s.get());
-      sqlite3_clear_bindings(s.get());
-      throw StudyError(path, "cannot write " + row + ": " + msg);
-    }
-    sqlite3_reset(s.get());
-    sqlite3_clear_bindings(s.get());
-    return changed;
+        "expected_first_share) VALUES(?1, ?2, ?3, ?4, ?5)",
+        true);
+    info = db.prepare("INSERT OR REPLACE INTO simulation_info(key, value) VALUES(?1, ?2)", true);
   }
 };
 
@@ -197,7 +136,7 @@ Store::Store(Store&&) noexcept = default;
 Store& Store::operator=(Store&&) noexcept = default;
 Store::~Store() = default;
 
-const std::string& Store::path() const { return impl_->path; }
+const std::string& Store::path() const { return impl_->db.path(); }
 
 Store Store::create(const std::string& path) {
   if (path.empty()) throw StudyError("--db", "no database path given");
@@ -209,158 +148,89 @@ Store Store::create(const std::string& path) {
     throw StudyError(path, std::string("cannot create: ") + std::strerror(errno));
   }
   ::close(fd);
-  auto impl = std::make_unique<Impl>();
-  impl->path = path;
   try {
-    sqlite3* db = nullptr;
-    const int rc = sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr);
-    impl->db.reset(db);
-    if (rc != SQLITE_OK) impl->fail("cannot open");
-    impl->configure();
-    impl->exec("BEGIN IMMEDIATE");
-    impl->exec(kSchemaSql);
-    impl->exec(("PRAGMA user_version = " + std::to_string(kSchemaVersion)).c_str());
-    impl->exec("COMMIT");
+    auto impl = std::make_unique<Impl>(Db::open(path));
+    impl->db.configure();
+    impl->db.exec("BEGIN IMMEDIATE");
+    impl->db.exec(kSchemaSql);
+    impl->db.exec(("PRAGMA user_version = " + std::to_string(kSchemaVersion)).c_str());
+    impl->db.exec("COMMIT");
     impl->prepareAll();
+    return Store(std::move(impl));
   } catch (...) {
-    impl.reset();
     std::error_code ec;
     for (const char* suffix : {"", "-wal", "-shm", "-journal"}) fs::remove(path + suffix, ec);
     throw;
   }
-  return Store(std::move(impl));
 }
 
 Store Store::open(const std::string& path) {
   if (!fs::is_regular_file(path)) throw StudyError(path, "no such study database");
-  auto impl = std::make_unique<Impl>();
-  impl->path = path;
-  sqlite3* db = nullptr;
-  const int rc = sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr);
-  impl->db.reset(db);
-  if (rc != SQLITE_OK) impl->fail("cannot open");
+  auto impl = std::make_unique<Impl>(Db::open(path));
   const int version = impl->userVersion();
   if (version != kSchemaVersion)
     throw StudyError(path, "schema version " + std::to_string(version) +
                                ", this gesturelab writes " + std::to_string(kSchemaVersion));
-  impl->configure();
+  impl->db.configure();
   impl->prepareAll();
   return Store(std::move(impl));
 }
 
 void Store::addParticipant(const ParticipantRow& r) {
-  sqlite3_stmt* s = impl_->participant.get();
-  impl_->bind(s, 1, r.id);
-  impl_->bind(s, 2, r.external_id);
-  impl_->bind(s, 3, r.seed);
-  impl_->bind(s, 4, r.created_at);
-  impl_->bind(s, 5, r.completed_at);
-  impl_->run(impl_->participant, "participants (id='" + r.id + "')");
+  impl_->db.write(impl_->participant, "participants (id='" + r.id + "')", r.id, r.external_id,
+                  r.seed, r.created_at, r.completed_at);
 }
 
 void Store::addTrial(const TrialRow& r) {
-  sqlite3_stmt* s = impl_->trial.get();
-  impl_->bind(s, 1, r.participant_id);
-  impl_->bind(s, 2, r.idx);
-  impl_->bind(s, 3, r.kind);
-  impl_->bind(s, 4, json(r.stimulus_ids));
-  impl_->bind(s, 5, r.correct_dimension);
-  impl_->bind(s, 6, r.correct_direction);
-  impl_->bind(s, 7, r.intent);
-  impl_->run(impl_->trial, "trials (participant_id='" + r.participant_id +
-                               "', idx=" + std::to_string(r.idx) + ")");
+  impl_->db.write(
+      impl_->trial,
+      "trials (participant_id='" + r.participant_id + "', idx=" + std::to_string(r.idx) + ")",
+      r.participant_id, r.idx, r.kind, json(r.stimulus_ids), r.correct_dimension,
+      r.correct_direction, r.intent);
 }
 
 Store::Insert Store::addResponse(const ResponseRow& r) {
-  sqlite3_stmt* s = impl_->response.get();
-  impl_->bind(s, 1, r.participant_id);
-  impl_->bind(s, 2, r.trial_idx);
-  impl_->bind(s, 3, r.answered_at);
-  impl_->bind(s, 4, r.rt_ms);
-  impl_->bind(s, 5, r.dimension);
-  impl_->bind(s, 6, r.direction);
-  if (r.ranking) {
-    impl_->bind(s, 7, json(*r.ranking));
-  } else {
-    sqlite3_bind_null(s, 7);
-  }
-  impl_->bind(s, 8, r.plays);
-  if (r.attention_passed) {
-    impl_->bind(s, 9, std::int64_t{*r.attention_passed ? 1 : 0});
-  } else {
-    sqlite3_bind_null(s, 9);
-  }
-  const int changed =
-      impl_->run(impl_->response, "responses (participant_id='" + r.participant_id +
-                                      "', trial_idx=" + std::to_string(r.trial_idx) + ")");
+  std::optional<std::string> ranking;
+  if (r.ranking) ranking = json(*r.ranking);
+  std::optional<std::int64_t> attention;
+  if (r.attention_passed) attention = *r.attention_passed ? 1 : 0;
+  const int changed = impl_->db.write(impl_->response,
+                                      "responses (participant_id='" + r.participant_id +
+                                          "', trial_idx=" + std::to_string(r.trial_idx) + ")",
+                                      r.participant_id, r.trial_idx, r.answered_at, r.rt_ms,
+                                      r.dimension, r.direction, ranking, r.plays, attention);
   return changed == 0 ? Insert::kDuplicate : Insert::kInserted;
 }
 
 void Store::setCompleted(const std::string& participant_id, const std::string& completed_at) {
-  sqlite3_stmt* s = impl_->completed.get();
-  impl_->bind(s, 1, participant_id);
-  impl_->bind(s, 2, completed_at);
-  if (impl_->run(impl_->completed, "participants (id='" + participant_id + "')") == 0)
-    throw StudyError(impl_->path, "no participant '" + participant_id + "'");
+  if (impl_->db.write(impl_->completed, "participants (id='" + participant_id + "')",
+                      participant_id, completed_at) == 0)
+    throw StudyError(impl_->db.path(), "no participant '" + participant_id + "'");
 }
 
 void Store::addStimulus(const StimulusRow& r) {
-  sqlite3_stmt* s = impl_->stimulus.get();
-  impl_->bind(s, 1, r.id);
-  impl_->bind(s, 2, r.kind);
-  impl_->bind(s, 3, r.utterance);
-  impl_->bind(s, 4, r.role);
-  impl_->bind(s, 5, r.dimension);
-  impl_->bind(s, 6, r.direction);
-  impl_->bind(s, 7, r.intent);
-  if (r.members.empty()) {
-    sqlite3_bind_null(s, 8);
-  } else {
-    impl_->bind(s, 8, json(r.members));
-  }
-  impl_->run(impl_->stimulus, "stimuli (id='" + r.id + "')");
+  std::optional<std::string> members;
+  if (!r.members.empty()) members = json(r.members);
+  impl_->db.write(impl_->stimulus, "stimuli (id='" + r.id + "')", r.id, r.kind, r.utterance, r.role,
+                  r.dimension, r.direction, r.intent, members);
 }
 
 void Store::addExpectation(const ExpectationRow& r) {
-  sqlite3_stmt* s = impl_->expectation.get();
-  impl_->bind(s, 1, r.dimension);
-  impl_->bind(s, 2, r.expected_rate);
-  impl_->bind(s, 3, r.expected_direction_rate);
-  impl_->run(impl_->expectation, "simulation_expectations (dimension='" + r.dimension + "')");
+  impl_->db.write(impl_->expectation, "simulation_expectations (dimension='" + r.dimension + "')",
+                  r.dimension, r.expected_rate, r.expected_direction_rate);
 }
 
 void Store::addRankingExpectation(const RankingExpectationRow& r) {
-  sqlite3_stmt* s = impl_->ranking_expectation.get();
-  impl_->bind(s, 1, r.intent);
-  impl_->bind(s, 2, r.role);
-  impl_->bind(s, 3, r.worth);
-  impl_->bind(s, 4, r.expected_mean_rank);
-  impl_->bind(s, 5, r.expected_first_share);
-  impl_->run(impl_->ranking_expectation,
-             "simulation_ranking (intent='" + r.intent + "', role='" + r.role + "')");
+  impl_->db.write(impl_->ranking_expectation,
+                  "simulation_ranking (intent='" + r.intent + "', role='" + r.role + "')", r.intent,
+                  r.role, r.worth, r.expected_mean_rank, r.expected_first_share);
 }
 
 void Store::setSimulationInfo(const std::string& key, const std::string& value) {
-  sqlite3_stmt* s = impl_->info.get();
-  impl_->bind(s, 1, key);
-  impl_->bind(s, 2, value);
-  impl_->run(impl_->info, "simulation_info (key='" + key + "')");
+  impl_->db.write(impl_->info, "simulation_info (key='" + key + "')", key, value);
 }
 
-void Store::transaction(const std::function<void()>& fn) {
-  if (impl_->in_transaction) throw StudyError(impl_->path, "transaction() is not nestable");
-  impl_->exec("BEGIN IMMEDIATE");
-  impl_->in_transaction = true;
-  try {
-    fn();
-  } catch (...) {
-    impl_->in_transaction = false;
-    sqlite3_exec(impl_->db.get(), "ROLLBACK", nullptr, nullptr, nullptr);
-    throw;
-  }
-  impl_->in_transaction = false;
-  impl_->exec("COMMIT");
-}
+void Store::transaction(const std::function<void()>& fn) { impl_->db.transaction(fn); }
 
 void createComplete(const std::string& path, const std::function<void(Store&)>& fill) {
   if (path.empty()) throw StudyError("--db", "no database path given");
