@@ -317,7 +317,6 @@ struct StudyServer::Impl {
     admin_token = opt.admin_token.empty() ? randomHex(16) : opt.admin_token;
     admin_sha = sha256Hex(admin_token);
     openDatabase();
-    committer = std::thread([this] { commitLoop(); });
     routes();
     port = opt.port == 0 ? http.bind_to_any_port(opt.host)
                          : (http.bind_to_port(opt.host, opt.port) ? opt.port : -1);
@@ -330,6 +329,8 @@ struct StudyServer::Impl {
     if (listen_fd >= 0 && ::listen(listen_fd, kListenBacklog) != 0)
       throw StudyError(opt.host + ":" + std::to_string(port),
                        std::string("cannot listen: ") + std::strerror(errno));
+    // Started last: a constructor that throws must not leave a joinable thread behind.
+    committer = std::thread([this] { commitLoop(); });
   }
 
   void openDatabase() {
