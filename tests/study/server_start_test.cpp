@@ -1,8 +1,7 @@
-// StudyServer's start-up under the connection settings of the load work: an address that cannot
-// be bound is a StudyError naming it (the server starts its committer thread only once it has
-// bound and listens, so a failed start leaves no thread behind), and the database it opened
-// stays usable; the listen queue holds a burst of simultaneous connections (kListenBacklog, not
-// httplib's 5).
+// StudyServer's start-up: an address that cannot be bound is a StudyError naming it (the server
+// starts its committer thread only once it has bound and listens, so a failed start leaves no
+// thread behind), and the database it opened stays usable; the listen queue holds a burst of
+// simultaneous connections (kListenBacklog, not httplib's 5).
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <httplib.h>
