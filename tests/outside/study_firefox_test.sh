@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Keyboard-only participant sessions of `gesturelab study serve` in Firefox (Debian's firefox-esr,
+# WebDriver BiDi) and Chromium, both through puppeteer-core, at 390x844 (a phone) and 1280x720:
+# no horizontal scroll, every control reached by Tab, and the database rows of each session
+# (study_firefox_check.mjs). The set: the Chromium test's tiny set of real MP4s (ffmpeg's testsrc,
+# 64x48, 0.6 s). SHOTS=DIR keeps the screenshots to look at.
+set -euo pipefail
+source "$(dirname "$0")/common.sh" "$1" "$2" puppeteer-core
+for exe in /usr/bin/firefox-esr /usr/bin/chromium; do
+  [[ -x "$exe" ]] || { echo "$exe is not installed: run ./lab setup" >&2; exit 1; }
+done
+mkdir -p "$T/set/clips"
+clips=(u-neutral:neutral:: u-spc-increase:modified:spc:increase u-spc-decrease:modified:spc:decrease
+       u-tmp-increase:modified:tmp:increase u-tmp-decrease:modified:tmp:decrease
+       u-abrupt-strong:strong:: u-abrupt-slight:slight:: u-abrupt-inconsistent:inconsistent::)
+entries=()
+i=0
+for c in "${clips[@]}"; do
+  IFS=: read -r id role dim dir <<<"$c"
+  ffmpeg -v error -f lavfi -i "testsrc=size=64x48:rate=25:duration=0.6" -vf "hue=h=$((i * 40))" \
+    -c:v libx264 -pix_fmt yuv420p -movflags +faststart -y "$T/set/clips/$id.mp4"
+  sha=$(sha256sum "$T/set/clips/$id.mp4" | cut -d' ' -f1)
+  j() { [[ -n "$1" ]] && echo "\"$1\"" || echo null; }
+  intent=null
+  [[ "$role" == strong || "$role" == slight || "$role" == inconsistent ]] && intent='"abrupt"'
+  entries+=("{\"id\":\"$id\",\"path\":\"clips/$id.mp4\",\"sha256\":\"$sha\",\"duration\":0.6,\"utterance\":\"u\",\"expressivity\":{},\"role\":\"$role\",\"dimension\":$(j "$dim"),\"direction\":$(j "$dir"),\"intent\":$intent}")
+  i=$((i + 1))
+done
+(IFS=,; echo "{\"version\":1,\"clips\":[${entries[*]}],\"composites\":[]}") >"$T/set/manifest.json"
+
+"$BIN" study serve --stimuli "$T/set" --db "$T/study.sqlite" --port 0 --quiet --rate-limit 0 \
+  --web "$ROOT/study/web" --completion-code TESTCODE --admin-token adm >"$T/serve.out" 2>"$T/serve.err" &
+server=$!
+trap 'kill "$server" 2>/dev/null || true; wait "$server" 2>/dev/null || true; rm -rf "$T"' EXIT
+for _ in $(seq 100); do
+  grep -q '^listening on' "$T/serve.out" 2>/dev/null && break
+  sleep 0.1
+done
+url=$(sed -n 's/^listening on //p' "$T/serve.out")
+[[ -n "$url" ]] || { cat "$T/serve.err" >&2; exit 1; }
+# Firefox keeps its profile in HOME; a scratch one keeps the test from touching the user's.
+mkdir -p "$T/home"
+HOME="$T/home" node "$HERE/study_firefox_check.mjs" "$url" "$T/study.sqlite" "${SHOTS:-}"
+kill -INT "$server"
+wait "$server"
+grep -q '^stopped' "$T/serve.out"
