@@ -7,6 +7,8 @@ target_sources(gesturelab_cli PRIVATE analyze_command.cpp study_command.cpp)
 target_link_libraries(gesturelab_cli PUBLIC gesturelab::analysis gesturelab::study)
 # The study runner's server (gesturelab study serve).
 target_sources(gesturelab_cli PRIVATE study_serve_command.cpp)
+# Simulated participants (gesturelab study simulate) and the demo's study step through the API.
+target_sources(gesturelab_cli PRIVATE study_simulate_command.cpp)
 target_link_libraries(gesturelab_cli PUBLIC gesturelab::study_runner)
 add_library(gesturelab::cli ALIAS gesturelab_cli)
 target_link_libraries(gesturelab_cli PUBLIC gesturelab::synth gesturelab::stimuli CLI11::CLI11

@@ -6,6 +6,7 @@
 #include "analysis/database.h"
 #include "analysis/report.h"
 #include "cli/study_command.h"
+#include "cli/study_simulate_command.h"
 #include "study/simulate.h"
 
 namespace gesturelab::cli {
@@ -48,21 +49,29 @@ int AnalyzeCommand::run(std::ostream& os) const {
   return 0;
 }
 
-void demoStudy(const std::string& out_dir, std::ostream& os) {
+void demoStudy(const std::string& out_dir, const synth::DataDir& data, std::ostream& os) {
   namespace fs = std::filesystem;
   fs::create_directories(out_dir);
   const std::string db = (fs::path(out_dir) / "study.sqlite").string();
   for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(db + suffix);  // the demo's own
-  study::SimulationOptions so;
-  so.participants = kDemoParticipants;
-  so.seed = kDemoSeed;
-  os << "\nSimulated study: " << so.participants << " participants, the paper observer\n";
-  printSimulation(study::simulate(db, so), db, study::observerNamed(so.observer), os);
+  ApiSimulationRun run;
+  run.stimuli_dir = (fs::path(out_dir) / "stimuli").string();
+  run.db = db;
+  run.participants = kDemoParticipants;
+  run.seed = kDemoSeed;
+  run.concurrency = kDemoParticipants;  // all at once: one commit serves many answers
+  os << "\nSimulated study: " << run.participants
+     << " participants through the study server, the camera observer\n";
+  simulateWithCamera(run, data, os);
   AnalyzeCommand ac;
   ac.db = db;
   ac.out = (fs::path(out_dir) / "report").string();
   os << "\n";
   ac.run(os);
+  const std::string people = (fs::path(out_dir) / "people.sqlite").string();
+  os << "\nTo serve this study to people (participants at http://127.0.0.1:8080/; the admin page's "
+        "URL with its token is printed when it starts):\n  gesturelab study serve --stimuli "
+     << run.stimuli_dir << " --db " << people << "\n";
 }
 
 }  // namespace gesturelab::cli

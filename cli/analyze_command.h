@@ -10,6 +10,7 @@
 
 #include "analysis/stats_common.h"
 #include "analysis/tables.h"
+#include "synth/data_dir.h"
 
 namespace gesturelab::cli {
 
@@ -31,9 +32,11 @@ struct AnalyzeCommand {
 inline constexpr int kDemoParticipants = 40;
 inline constexpr std::uint64_t kDemoSeed = 1;
 
-// The demo's study step: simulates kDemoParticipants with the paper observer into
-// OUT_DIR/study.sqlite (replacing the demo's previous one), analyses it into OUT_DIR/report and
-// prints the expected and the observed recognition tables.
-void demoStudy(const std::string& out_dir, std::ostream& out);
+// The demo's study step, after the paper set is built into OUT_DIR/stimuli: simulates
+// kDemoParticipants with the camera observer through an in-process `study serve` on an ephemeral
+// loopback port over OUT_DIR/study.sqlite (replacing the demo's previous one), analyses it into
+// OUT_DIR/report, prints the expected and the recorded recognition tables and the command that
+// serves the study to a person.
+void demoStudy(const std::string& out_dir, const synth::DataDir& data, std::ostream& out);
 
 }  // namespace gesturelab::cli

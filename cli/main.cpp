@@ -16,6 +16,7 @@
 #include "cli/stimuli_command.h"
 #include "cli/study_command.h"
 #include "cli/study_serve_command.h"
+#include "cli/study_simulate_command.h"
 #include "render/clip.h"
 #include "render/composite.h"
 #include "render/encoder.h"
@@ -225,7 +226,7 @@ int demo(const std::string& out_dir, const synth::DataDir& data) {
       "      pair_neutral_abrupt.mp4 (A = neutral, B = abrupt)\n",
       out_dir.c_str());
   cli::stimuliDemo(out_dir, data);
-  cli::demoStudy(out_dir, std::cout);
+  cli::demoStudy(out_dir, data, std::cout);
   return 0;
 }
 
@@ -368,6 +369,8 @@ int main(int argc, char** argv) {
   CLI::App* stimuli_cmd = stic.add(app);
   cli::StudyServeCommand ssc;
   ssc.add(*study_cmd);
+  cli::StudySimulateCommand ssim;
+  ssim.add(*study_cmd);
 
   std::string demo_out = "out/demo";
   CLI::App* demo_cmd = app.add_subcommand("demo", "the main job on built-in data");
@@ -414,7 +417,8 @@ int main(int argc, char** argv) {
       return cc.run([&] { return findData(*data_flag, data_option).dir; }, std::cout);
     if (*analyze_cmd) return ac.run(std::cout);
     if (ssc.selected()) return ssc.run(std::cout);
-    if (*study_cmd) return stc.run(std::cout);
+    if (ssim.selected())
+      return ssim.run([&] { return findData(*data_flag, data_option).dir; }, std::cout);
     if (*stimuli_cmd)
       return stic.run([&] { return findData(*data_flag, data_option).dir; }, std::cout);
     if (*render_cmd) return runRender(rc, findData(*data_flag, data_option).dir);

@@ -21,34 +21,10 @@ void printSimulation(const study::SimulationSummary& s, const std::string& db,
 }
 
 CLI::App* StudyCommand::add(CLI::App& app) {
-  CLI::App* cmd = app.add_subcommand("study", "study databases: simulated participants");
+  CLI::App* cmd = app.add_subcommand(
+      "study", "studies: serve one to participants, simulate participants (through its API)");
   cmd->require_subcommand(1);
-  simulate_ = cmd->add_subcommand(
-      "simulate",
-      "write a complete study of the paper's design answered by simulated participants");
-  simulate_->add_option("--db", db, "the new study database (refuses an existing file)")
-      ->required()
-      ->type_name("FILE");
-  simulate_
-      ->add_option(
-          "--participants", participants,
-          "how many participants (1.." + std::to_string(study::kMaxSimulatedParticipants) + ")")
-      ->required()
-      ->check(CLI::Range(1, study::kMaxSimulatedParticipants));
-  simulate_->add_option("--seed", seed, "seed of the simulation")->capture_default_str();
-  simulate_->add_option("--observer", observer, "the observer model (paper)")
-      ->capture_default_str();
   return cmd;
-}
-
-int StudyCommand::run(std::ostream& out) const {
-  study::SimulationOptions so;
-  so.participants = participants;
-  so.seed = seed;
-  so.observer = observer;
-  const study::Observer& o = study::observerNamed(observer);
-  printSimulation(study::simulate(db, so), db, o, out);
-  return 0;
 }
 
 }  // namespace gesturelab::cli

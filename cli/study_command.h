@@ -1,6 +1,5 @@
-// `gesturelab study simulate --db FILE --participants N [--seed S] [--observer paper]`: a study
-// database of simulated participants (study/simulate.h). The study runner's `study serve` and
-// `study export` will join it here.
+// `gesturelab study`: the group of the study subcommands (serve: cli/study_serve_command.h,
+// simulate: cli/study_simulate_command.h), and the paper simulation's printout.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -18,18 +17,8 @@ void printSimulation(const study::SimulationSummary& summary, const std::string&
                      const study::Observer& observer, std::ostream& out);
 
 struct StudyCommand {
-  std::string db;
-  int participants = 0;
-  std::uint64_t seed = 1;
-  std::string observer = "paper";
-
-  // Adds `study` and its `simulate` subcommand.
+  // Adds `study` (its subcommands add themselves to it).
   CLI::App* add(CLI::App& app);
-  // Throws study::StudyError (an existing file, a bad option).
-  int run(std::ostream& out) const;
-
- private:
-  CLI::App* simulate_ = nullptr;
 };
 
 }  // namespace gesturelab::cli

@@ -177,6 +177,24 @@ ScreenDifference compareAnimations(const Animation& a, const Animation& b,
   return d;
 }
 
+std::vector<std::array<glm::dvec2, kComparedPoints>> projectHandPoints(const Animation& anim,
+                                                                       int width, int height) {
+  if (width <= 0 || height <= 0) {
+    throw SynthError("compare: the image size must be positive, got " + std::to_string(width) +
+                     "x" + std::to_string(height));
+  }
+  if (anim.frames.empty()) throw SynthError("compare: the animation has no frames");
+  const std::string label = "the animation";
+  const HandPoints hp = findPoints(anim.skeleton, label);
+  std::vector<std::array<glm::dvec2, kComparedPoints>> out(anim.frames.size());
+  for (std::size_t k = 0; k < anim.frames.size(); ++k) {
+    const auto q = framePoints(anim, hp, k, label);
+    for (std::size_t i = 0; i < kComparedPoints; ++i)
+      out[k][i] = projectToPixels(q[i], width, height);
+  }
+  return out;
+}
+
 std::vector<std::string> dimensionFeatures(std::string_view dimension) {
   if (dimension == "oac") return {"gesture_count"};
   if (dimension == "spc") return {"mean_wrist_distance_m", "elbow_lateral_offset_m"};

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <glm/vec2.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -55,6 +56,15 @@ struct ScreenDifference {
 // the options are out of range.
 ScreenDifference compareAnimations(const Animation& a, const Animation& b,
                                    const CompareOptions& options = {});
+
+// The 12 hand points of every frame of `anim` in pixels of a width x height image under the
+// renderer's camera, exactly the points compareAnimations measures: [frame][hand * 6 + point],
+// hand 0 right ("r_"), 1 left ("l_"); point 0 the wrist, 1..5 the end sites of the thumb, index,
+// middle, ring and pinky distal phalanges; pixels x right, y down (synth/camera.h). What a camera
+// shows of the hands, e.g. for a computational observer. Throws SynthError as compareAnimations
+// does (no frames, a missing joint, a frame that does not match its skeleton, a bad size).
+std::vector<std::array<glm::dvec2, kComparedPoints>> projectHandPoints(const Animation& anim,
+                                                                       int width, int height);
 
 // The motion features (featureList names) that check a dimension (README "Manipulation check"):
 // oac gesture_count; spc mean_wrist_distance_m, elbow_lateral_offset_m; tmp

@@ -168,3 +168,15 @@ target_link_libraries(study_tests PRIVATE gesturelab::study_runner gesturelab::s
                       Threads::Threads GTest::gtest_main gesturelab::options)
 target_include_directories(study_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(study_tests PROPERTIES LABELS study DISCOVERY_TIMEOUT 60)
+
+# The camera observer on a tiny real set (noise-free recovery of clear pairs, rates falling with
+# the noise, calibration, ranking, refusals) and simulated participants through the HTTP API of
+# an in-process server, checked in the database.
+add_executable(observer_tests study/observer_test.cpp)
+target_link_libraries(observer_tests PRIVATE gesturelab::cli gesturelab::study_runner
+                      gesturelab::study gesturelab::synth SQLite::SQLite3
+                      nlohmann_json::nlohmann_json Threads::Threads GTest::gtest_main
+                      gesturelab::options)
+target_include_directories(observer_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+gesturelab_test_data(observer_tests)
+gtest_discover_tests(observer_tests PROPERTIES LABELS study DISCOVERY_TIMEOUT 60)
