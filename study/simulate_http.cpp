@@ -50,7 +50,7 @@ class Participant {
  public:
   Participant(const ServerUrl& url, const std::map<std::string, Cues>& cues,
               const ApiSimulationOptions& o, int k)
-      : client_(url), cues_(cues), o_(o), noise_(participantSeed(o.seed, k)) {
+      : client_(url), cues_(cues), o_(o), seed_(participantSeed(o.seed, k)), noise_(seed_) {
     char pid[48];
     std::snprintf(pid, sizeof pid, "sim-%llu-%05d", static_cast<unsigned long long>(o.seed), k + 1);
     pid_ = pid;
@@ -81,6 +81,14 @@ class Participant {
   int conflicts() const { return conflicts_; }
 
  private:
+  // FNV-1a (Fowler, Noll & Vo) over the clips' hashes, mixed into the participant's seed.
+  std::uint64_t trialSeed(const std::vector<std::string>& media) const {
+    std::uint64_t h = 14695981039346656037ULL;
+    for (const std::string& m : media)
+      for (const char c : m + "/") h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ULL;
+    return participantSeed(seed_ ^ h, 0);
+  }
+
   ApiReply call(bool post, const std::string& path, const json& body) {
     ++requests_;
     return post ? client_.post(path, body) : client_.get(path);
@@ -129,6 +137,9 @@ class Participant {
         expect(r, 200, where + " event");
       }
     }
+    // The answer's draws: from the participant's seed and the clips in their order, so that a
+    // participant answers a pair alike whatever order the server's own seed deals the trials in.
+    ObserverNoise noise(trialSeed(media));
     SimulatedAnswer a;
     a.participant = participant_;
     a.trial = index;
@@ -139,18 +150,18 @@ class Participant {
       a.intent = trial.at("intent").get<std::string>();
       std::vector<Cues> clips;
       for (const std::string& m : media) clips.push_back(cues_.at(m));
-      for (int i : rank(o_.model, intentIndex(a.intent), clips, noise_))
+      for (int i : rank(o_.model, intentIndex(a.intent), clips, noise))
         a.order.push_back(positions[static_cast<std::size_t>(i)]);
       body["order"] = a.order;
     } else if (a.kind == "attention" && trial.contains("required")) {
-      answerAttention(trial.at("required"), a);
+      answerAttention(trial.at("required"), a, noise);
       body["dimension"] = a.dimension;
       body["direction"] = a.direction;
     } else {
       if (media.size() != 2)
         throw StudyError(where, "a " + a.kind + " trial with " + std::to_string(media.size()) +
                                     " clips and no intent");
-      const Choice c = choose(o_.model, cues_.at(media[0]), cues_.at(media[1]), noise_);
+      const Choice c = choose(o_.model, cues_.at(media[0]), cues_.at(media[1]), noise);
       a.dimension = std::string(kDimensions[c.dimension]);
       a.direction = c.increase ? "increase" : "decrease";
       body["dimension"] = a.dimension;
@@ -174,17 +185,17 @@ class Participant {
 
   // An attention trial states its answer (`required`); with P(attention_lapse) the participant
   // answers another dimension instead, in either direction.
-  void answerAttention(const json& required, SimulatedAnswer& a) {
+  void answerAttention(const json& required, SimulatedAnswer& a, ObserverNoise& noise) {
     a.dimension = required.at("dimension").get<std::string>();
     a.direction = required.at("direction").get<std::string>();
-    if (noise_.uniform() >= o_.model.attention_lapse) return;
+    if (noise.uniform() >= o_.model.attention_lapse) return;
     std::vector<std::string> others;
     for (std::string_view d : kDimensions)
       if (d != a.dimension) others.emplace_back(d);
     a.dimension = others[std::min<std::size_t>(
-        static_cast<std::size_t>(noise_.uniform() * static_cast<double>(others.size())),
+        static_cast<std::size_t>(noise.uniform() * static_cast<double>(others.size())),
         others.size() - 1)];
-    a.direction = noise_.uniform() < 0.5 ? "increase" : "decrease";
+    a.direction = noise.uniform() < 0.5 ? "increase" : "decrease";
   }
 
   void finish(const json& done, ApiSimulationResult& out) {
@@ -215,7 +226,8 @@ class Participant {
   ApiClient client_;
   const std::map<std::string, Cues>& cues_;
   const ApiSimulationOptions& o_;
-  ObserverNoise noise_;
+  std::uint64_t seed_;
+  ObserverNoise noise_;  // the questionnaire's draws
   std::string pid_, participant_;
   std::vector<SimulatedAnswer> answers_;
   std::int64_t requests_ = 0;

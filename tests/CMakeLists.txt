@@ -100,6 +100,11 @@ set_tests_properties(render_cli PROPERTIES LABELS "cli;render")
 add_test(NAME analyze_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze_cli_test.sh
          $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
 set_tests_properties(analyze_cli PROPERTIES LABELS "cli;analysis")
+# `gesturelab study simulate --stimuli` on the tiny set: the camera observer through an
+# in-process server (--db) and a running one (--url), the tables, the rows, the option errors.
+add_test(NAME study_simulate_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/study_simulate_cli_test.sh
+         $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
+set_tests_properties(study_simulate_cli PROPERTIES LABELS "cli;study" TIMEOUT 300)
 # `gesturelab stimuli build|merge|check` on a tiny set: incremental, resumable, shards, errors.
 add_test(NAME stimuli_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/stimuli_cli_test.sh
          $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
