@@ -29,7 +29,7 @@ trials=$(rows "$T/a.sqlite" "SELECT count(*) FROM trials")
 [[ "$(rows "$T/a.sqlite" "SELECT count(*) FROM participants WHERE completed_at IS NOT NULL")" == 3 ]] &&
   ok || bad "not every participant completed"
 [[ "$(rows "$T/a.sqlite" "SELECT count(*) FROM questionnaire")" == 3 ]] && ok || bad "questionnaire rows"
-# The same seed gives the same answers (participants run at once, so compare them as a set).
+# The same seed gives the same answers: a second run over a new database.
 "$BIN" study simulate --stimuli "$T/set" --db "$T/b.sqlite" --participants 3 --seed 4 >/dev/null 2>&1
 # Trial orders and A/B orders come from the server's own seeds; a participant's answer to the
 # same two clips in the same order does not: compare those.
