@@ -10,6 +10,8 @@ target_sources(gesturelab_cli PRIVATE study_serve_command.cpp)
 # gesturelab study export (the long-format CSV).
 target_sources(gesturelab_cli PRIVATE study_export_command.cpp)
 target_link_libraries(gesturelab_cli PRIVATE gesturelab::base)
+# Simulated participants (gesturelab study simulate) and the demo's study step through the API.
+target_sources(gesturelab_cli PRIVATE study_simulate_command.cpp)
 target_link_libraries(gesturelab_cli PUBLIC gesturelab::study_runner)
 add_library(gesturelab::cli ALIAS gesturelab_cli)
 target_link_libraries(gesturelab_cli PUBLIC gesturelab::synth gesturelab::stimuli CLI11::CLI11

@@ -104,6 +104,11 @@ set_tests_properties(analyze_cli PROPERTIES LABELS "cli;analysis")
 add_test(NAME study_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/study_cli_test.sh
          $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
 set_tests_properties(study_cli PROPERTIES LABELS "cli;study" TIMEOUT 120)
+# `gesturelab study simulate --stimuli` on the tiny set: the camera observer through an
+# in-process server (--db) and a running one (--url), the tables, the rows, the option errors.
+add_test(NAME study_simulate_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/study_simulate_cli_test.sh
+         $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
+set_tests_properties(study_simulate_cli PROPERTIES LABELS "cli;study" TIMEOUT 300)
 # `gesturelab stimuli build|merge|check` on a tiny set: incremental, resumable, shards, errors.
 add_test(NAME stimuli_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/stimuli_cli_test.sh
          $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
@@ -131,6 +136,11 @@ set_tests_properties(stimuli_preview PROPERTIES LABELS outside TIMEOUT 120)
 add_test(NAME study_chromium COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/outside/study_chromium_test.sh
          $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
 set_tests_properties(study_chromium PROPERTIES LABELS "outside;study" TIMEOUT 180)
+# Keyboard-only sessions in Firefox (WebDriver BiDi) and Chromium through puppeteer-core, at a
+# phone's 390x844 and at 1280x720: no horizontal scroll, every control reached by Tab, the rows.
+add_test(NAME study_firefox COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/outside/study_firefox_test.sh
+         $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
+set_tests_properties(study_firefox PROPERTIES LABELS "outside;study" TIMEOUT 420)
 
 # Chromium opens a simulated study's HTML report: no console errors, self-contained, every chart.
 add_test(NAME report_chromium COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/outside/report_chromium_test.sh
@@ -170,3 +180,15 @@ target_link_libraries(study_tests PRIVATE gesturelab::study_runner gesturelab::s
 target_include_directories(study_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(study_tests PRIVATE GESTURELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(study_tests PROPERTIES LABELS study DISCOVERY_TIMEOUT 60)
+
+# The camera observer on a tiny real set (noise-free recovery of clear pairs, rates falling with
+# the noise, calibration, ranking, refusals) and simulated participants through the HTTP API of
+# an in-process server, checked in the database.
+add_executable(observer_tests study/observer_test.cpp)
+target_link_libraries(observer_tests PRIVATE gesturelab::cli gesturelab::study_runner
+                      gesturelab::study gesturelab::synth SQLite::SQLite3
+                      nlohmann_json::nlohmann_json Threads::Threads GTest::gtest_main
+                      gesturelab::options)
+target_include_directories(observer_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+gesturelab_test_data(observer_tests)
+gtest_discover_tests(observer_tests PROPERTIES LABELS study DISCOVERY_TIMEOUT 60)
