@@ -71,6 +71,8 @@ constexpr const char* kVideoCodec = "libx264";      // libavcodec's H.264 encode
 constexpr const char* kAudioCodec = "AAC encoder";  // libavcodec's native AAC encoder
 constexpr const char* kResampler = "libswresample";
 constexpr int kResampleBlock = 4096;  // input samples per swr_convert call
+// Output samples beyond the expected count that the resampler may write before the cut.
+constexpr int kResampleSlack = 256;
 
 // Throws RenderError(component, "<what>: <libav's text>") for a negative libav return code.
 int check(int ret, const std::string& component, const std::string& what) {
@@ -399,25 +401,28 @@ void Mp4Writer::writeAudio(const std::vector<std::int16_t>& mono, int sample_rat
   // The output has exactly the input's duration: n_out = round(n_in * out_rate / in_rate).
   const std::int64_t expected =
       av_rescale_rnd(in_count, c->sample_rate, sample_rate, AV_ROUND_NEAR_INF);
-  std::vector<float> out(static_cast<std::size_t>(swr_get_out_samples(swr.get(), in_count)) +
-                         static_cast<std::size_t>(expected) + 64);
-  // In blocks of kResampleBlock input samples: swresample sizes its internal buffers by the
-  // input it is given, and the whole waveform at once made it allocate (and fault in) megabytes.
+  std::vector<float> out(static_cast<std::size_t>(expected) + kResampleSlack);
+  // In blocks of kResampleBlock input samples, each call offered only the room its block can
+  // fill (swr_get_out_samples): swresample sizes its internal buffers by the input and by the
+  // output room it is given, and the whole waveform, or the whole output buffer as room, made it
+  // allocate (and fault in) megabytes. The samples come out the same either way.
   int got = 0;
+  const auto room = [&](int n) {
+    return std::min(swr_get_out_samples(swr.get(), n), static_cast<int>(out.size()) - got);
+  };
   for (int offset = 0; offset < in_count; offset += kResampleBlock) {
     const int n = std::min(kResampleBlock, in_count - offset);
     std::uint8_t* out_planes[1] = {reinterpret_cast<std::uint8_t*>(out.data() + got)};
     const std::uint8_t* in_planes[1] = {
         reinterpret_cast<const std::uint8_t*>(mono.data() + offset)};
-    got +=
-        check(swr_convert(swr.get(), out_planes, static_cast<int>(out.size()) - got, in_planes, n),
-              kResampler, m.where() + ": resampling");
+    got += check(swr_convert(swr.get(), out_planes, room(n), in_planes, n), kResampler,
+                 m.where() + ": resampling");
   }
   // Drain the filter's delay (swresample's output is aligned with its input: sample 0 out is
   // at t = 0).
   std::uint8_t* out_planes[1] = {reinterpret_cast<std::uint8_t*>(out.data() + got)};
-  got += check(swr_convert(swr.get(), out_planes, static_cast<int>(out.size()) - got, nullptr, 0),
-               kResampler, m.where() + ": resampling");
+  got += check(swr_convert(swr.get(), out_planes, room(0), nullptr, 0), kResampler,
+               m.where() + ": resampling");
   out.resize(static_cast<std::size_t>(std::min<std::int64_t>(got, expected)));
 
   AVFrame* f = m.audio.frame.get();
