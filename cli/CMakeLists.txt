@@ -17,6 +17,13 @@ add_executable(gesturelab main.cpp)
 target_link_libraries(gesturelab PRIVATE gesturelab::cli gesturelab::synth gesturelab::render
                       CLI11::CLI11 gesturelab::options)
 target_compile_definitions(gesturelab PRIVATE GESTURELAB_VERSION="${PROJECT_VERSION}")
+# jemalloc with transparent huge pages as the executable's allocator (cli/allocator.cpp says why);
+# not under the sanitizers, which bring their own.
+if(NOT GESTURELAB_SANITIZE)
+  find_library(GESTURELAB_JEMALLOC NAMES jemalloc REQUIRED)
+  target_sources(gesturelab PRIVATE allocator.cpp)
+  target_link_libraries(gesturelab PRIVATE ${GESTURELAB_JEMALLOC})
+endif()
 # The executable is build/gesturelab (the documented command line); it finds its data in
 # build/share/gesturelab, staged by the top-level CMakeLists.txt (cli/data_lookup.h).
 set_target_properties(gesturelab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
