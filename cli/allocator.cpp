@@ -8,7 +8,7 @@
 // `gesturelab render` of a 10 s clip take some 40 000 page faults.
 // "thp:always" backs jemalloc's mappings with 2 MiB transparent huge pages (madvise
 // MADV_HUGEPAGE, which the kernel's default "madvise" THP mode honours), so the same memory
-// arrives in far fewer faults (under 10 000 in all, and about a tenth less CPU time);
+// arrives in far fewer faults (under 10 000 in all, and some 7-10 % less CPU time);
 // "metadata_thp:always" does the same for jemalloc's own bookkeeping. Peak memory stays under the
 // 300 MB target (docs/design.md "Dependencies"). Not in the sanitizer build: AddressSanitizer
 // brings its own allocator.

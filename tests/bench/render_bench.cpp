@@ -1,4 +1,4 @@
-// Render and encode benchmarks (the targets: end-to-end >= 150 frames/s at 640x480, wall time at
+// Render and encode benchmarks (the targets: end-to-end >= 250 frames/s at 640x480, wall time at
 // most 1.5x ffmpeg's on the same raw frames, peak memory < 300 MB). The whole-command comparison
 // with ffmpeg is tests/bench/render_vs_ffmpeg.sh (./lab bench runs both); these time the stages.
 // Run: ./lab bench --benchmark_filter='Render|Encode|Yuv|Setup'
