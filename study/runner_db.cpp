@@ -201,9 +201,7 @@ std::set<std::string> RunnerDb::questionnaireParticipants() {
   return out;
 }
 
-std::string RunnerDb::exportCsv() {
-  return exportResponsesCsv(impl_->db.get(), impl_->db.path());
-}
+std::string RunnerDb::exportCsv() { return exportResponsesCsv(impl_->db.get(), impl_->db.path()); }
 
 void RunnerDb::addSessionEnd(const SessionEndRow& r) {
   impl_->db.write(impl_->session_end, "session_ends (participant_id='" + r.participant_id + "')",
@@ -213,7 +211,9 @@ void RunnerDb::addSessionEnd(const SessionEndRow& r) {
 std::vector<SessionEndRow> RunnerDb::sessionEnds() {
   std::vector<SessionEndRow> out;
   impl_->db.each("SELECT participant_id, reason, ended_at FROM session_ends ORDER BY rowid",
-                 [&](const Statement& s) { out.push_back({s.textOr(0), s.textOr(1), s.textOr(2)}); });
+                 [&](const Statement& s) {
+                   out.push_back({s.textOr(0), s.textOr(1), s.textOr(2)});
+                 });
   return out;
 }
 
