@@ -12,7 +12,7 @@ import path from 'node:path';
 const [base, db, shots] = process.argv.slice(2);
 const sql = (q) => execFileSync('sqlite3', ['-readonly', db, q], { encoding: 'utf8' }).trim();
 if (shots) fs.mkdirSync(shots, { recursive: true });
-const COUNT = 6;  // 1 practice, 4 pairs, 1 ranking group (the test's set)
+const COUNT = 5;  // the test's set: 1 practice pair (set aside from the list), 3 pairs, 1 ranking group
 const MAX_TABS = 80;  // presses before a control counts as unreachable
 
 const RUNS = [

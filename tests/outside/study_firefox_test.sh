@@ -9,24 +9,7 @@ source "$(dirname "$0")/common.sh" "$1" "$2" puppeteer-core
 for exe in /usr/bin/firefox-esr /usr/bin/chromium; do
   [[ -x "$exe" ]] || { echo "$exe is not installed: run ./lab setup" >&2; exit 1; }
 done
-mkdir -p "$T/set/clips"
-clips=(u-neutral:neutral:: u-spc-increase:modified:spc:increase u-spc-decrease:modified:spc:decrease
-       u-tmp-increase:modified:tmp:increase u-tmp-decrease:modified:tmp:decrease
-       u-abrupt-strong:strong:: u-abrupt-slight:slight:: u-abrupt-inconsistent:inconsistent::)
-entries=()
-i=0
-for c in "${clips[@]}"; do
-  IFS=: read -r id role dim dir <<<"$c"
-  ffmpeg -v error -f lavfi -i "testsrc=size=64x48:rate=25:duration=0.6" -vf "hue=h=$((i * 40))" \
-    -c:v libx264 -pix_fmt yuv420p -movflags +faststart -y "$T/set/clips/$id.mp4"
-  sha=$(sha256sum "$T/set/clips/$id.mp4" | cut -d' ' -f1)
-  j() { [[ -n "$1" ]] && echo "\"$1\"" || echo null; }
-  intent=null
-  [[ "$role" == strong || "$role" == slight || "$role" == inconsistent ]] && intent='"abrupt"'
-  entries+=("{\"id\":\"$id\",\"path\":\"clips/$id.mp4\",\"sha256\":\"$sha\",\"duration\":0.6,\"utterance\":\"u\",\"expressivity\":{},\"role\":\"$role\",\"dimension\":$(j "$dim"),\"direction\":$(j "$dir"),\"intent\":$intent}")
-  i=$((i + 1))
-done
-(IFS=,; echo "{\"version\":1,\"clips\":[${entries[*]}],\"composites\":[]}") >"$T/set/manifest.json"
+source "$HERE/study_set.sh"
 
 "$BIN" study serve --stimuli "$T/set" --db "$T/study.sqlite" --port 0 --quiet --rate-limit 0 \
   --web "$ROOT/study/web" --completion-code TESTCODE --admin-token adm >"$T/serve.out" 2>"$T/serve.err" &
