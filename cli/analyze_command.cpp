@@ -68,6 +68,7 @@ void demoStudy(const std::string& out_dir, const synth::DataDir& data, std::ostr
   ac.out = (fs::path(out_dir) / "report").string();
   os << "\n";
   ac.run(os);
+  os << "stimulus preview: " << (fs::path(run.stimuli_dir) / "preview.html").string() << "\n";
   const std::string people = (fs::path(out_dir) / "people.sqlite").string();
   os << "\nTo serve this study to people (participants at http://127.0.0.1:8080/; the admin page's "
         "URL with its token is printed when it starts):\n  gesturelab study serve --stimuli "
