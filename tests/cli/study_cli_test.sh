@@ -14,6 +14,7 @@ server=""
 trap '[[ -n "$server" ]] && kill "$server" 2>/dev/null; rm -rf "$T"' EXIT
 # shellcheck source=common.sh
 source "$(dirname "$0")/common.sh"
+source "$ROOT/tests/served_url.sh"
 
 # A set of 2 utterances x (spc, tmp, pwr) x 2 directions = 12 pairs and 2 ranking groups.
 python3 - "$T/set" <<'PY'
@@ -71,11 +72,7 @@ DB="$T/study.sqlite"
 "$BIN" study serve --study "$T/study.xml" --db "$DB" --port 0 --quiet --admin-token adm \
   >"$T/serve.out" 2>"$T/serve.err" &
 server=$!
-for _ in $(seq 100); do
-  grep -q '^listening on' "$T/serve.out" 2>/dev/null && break
-  sleep 0.1
-done
-url=$(sed -n 's/^listening on //p' "$T/serve.out")
+url=$(served_url "$T/serve.out")
 [[ -n "$url" ]] && ok || { bad "the server did not start: $(cat "$T/serve.err")"; finish study_cli; exit 1; }
 
 # Participant 1 answers every check as asked and completes; participant 2 fails the first check.

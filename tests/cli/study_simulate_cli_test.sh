@@ -15,6 +15,7 @@ source "$(dirname "$0")/common.sh"
   >/dev/null 2>&1 || { echo "FAIL: building the tiny set"; exit 1; }
 rows() { sqlite3 -readonly "$1" "$2"; }
 
+source "$ROOT/tests/served_url.sh"
 # --- an in-process server over a new database ---------------------------------------------------
 if "$BIN" study simulate --stimuli "$T/set" --db "$T/a.sqlite" --participants 8 --seed 4 \
   >"$T/a.out" 2>"$T/a.err"; then ok; else bad "simulate --db: $(cat "$T/a.err")"; fi
@@ -49,11 +50,7 @@ read -r n same <<<"$(sqlite3 -separator ' ' "$T/a.sqlite" "$same_sql")"
 # --- a running server (--url) -------------------------------------------------------------------
 "$BIN" study serve --stimuli "$T/set" --db "$T/c.sqlite" --port 0 --quiet >"$T/serve.out" 2>&1 &
 server=$!
-for _ in $(seq 100); do
-  grep -q '^listening on' "$T/serve.out" 2>/dev/null && break
-  sleep 0.1
-done
-url=$(sed -n 's/^listening on //p' "$T/serve.out")
+url=$(served_url "$T/serve.out")
 if "$BIN" study simulate --stimuli "$T/set" --url "$url" --participants 2 >"$T/c.out" 2>"$T/c.err"; then
   ok
 else
@@ -79,11 +76,7 @@ cat >"$T/study.xml" <<XML
 XML
 "$BIN" study serve --study "$T/study.xml" --db "$T/d.sqlite" --port 0 --quiet >"$T/serve.out" 2>&1 &
 server=$!
-for _ in $(seq 100); do
-  grep -q '^listening on' "$T/serve.out" 2>/dev/null && break
-  sleep 0.1
-done
-url=$(sed -n 's/^listening on //p' "$T/serve.out")
+url=$(served_url "$T/serve.out")
 "$BIN" study simulate --stimuli "$T/set" --url "$url" --participants 2 --attention-lapse 0 \
   >"$T/d.out" 2>"$T/d.err" && ok || bad "simulate --url under a definition: $(cat "$T/d.err")"
 "$BIN" study simulate --stimuli "$T/set" --url "$url" --participants 2 --attention-lapse 1 --seed 9 \

@@ -15,11 +15,7 @@ source "$HERE/study_set.sh"
   --web "$ROOT/study/web" --completion-code TESTCODE --admin-token adm >"$T/serve.out" 2>"$T/serve.err" &
 server=$!
 trap 'kill "$server" 2>/dev/null || true; wait "$server" 2>/dev/null || true; rm -rf "$T"' EXIT
-for _ in $(seq 100); do
-  grep -q '^listening on' "$T/serve.out" 2>/dev/null && break
-  sleep 0.1
-done
-url=$(sed -n 's/^listening on //p' "$T/serve.out")
+url=$(served_url "$T/serve.out")
 [[ -n "$url" ]] || { cat "$T/serve.err" >&2; exit 1; }
 # Firefox keeps its profile in HOME; a scratch one keeps the test from touching the user's.
 mkdir -p "$T/home"

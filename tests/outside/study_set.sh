@@ -20,3 +20,5 @@ for c in "${clips[@]}"; do
   i=$((i + 1))
 done
 (IFS=,; echo "{\"version\":1,\"clips\":[${entries[*]}],\"composites\":[]}") >"$T/set/manifest.json"
+
+source "$ROOT/tests/served_url.sh"
