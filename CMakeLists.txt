@@ -75,7 +75,12 @@ string(CONCAT CPACK_DEBIAN_PACKAGE_DESCRIPTION
        "renders them offscreen to MP4 clips with their flite speech.")
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_PACKAGE_DEPENDS fonts-dejavu-core)
+# The libraries the render layer opens at run time (libOSMesa, libav; render/CMakeLists.txt),
+# which dpkg-shlibdeps cannot see in the executable, are named here.
+get_property(gesturelab_runtime_packages GLOBAL PROPERTY GESTURELAB_RUNTIME_PACKAGES)
+list(REMOVE_DUPLICATES gesturelab_runtime_packages)
+list(PREPEND gesturelab_runtime_packages fonts-dejavu-core)
+list(JOIN gesturelab_runtime_packages ", " CPACK_DEBIAN_PACKAGE_DEPENDS)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_STRIP_FILES ON)

@@ -3,7 +3,11 @@
 // frameQueueCapacity() frames however long the clip is.
 #include "render/clip.h"
 
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <condition_variable>
 #include <deque>
@@ -27,6 +31,9 @@ namespace fs = std::filesystem;
 // kFrameQueueBytes of them, at least kMinFrameQueue and at most kMaxFrameQueue frames.
 constexpr double kFrameQueueBytes = 32.0 * 1024 * 1024;
 constexpr double kMinFrameQueue = 8, kMaxFrameQueue = 24;
+
+// How much the encoder's thread lowers its priority (nice value; see streamFrames).
+constexpr int kEncoderNiceIncrement = 10;
 
 // Full scale of a 16-bit PCM sample: samples / kInt16FullScale lie in [-1, 1).
 constexpr double kInt16FullScale = 32768.0;
@@ -118,6 +125,17 @@ class ThreadJoiner {
   FrameQueue& queue_;
   std::thread& thread_;
 };
+
+// Raises the calling thread's nice value by `increment` (at most to 19), which lowers its share
+// of a busy core, and the share of the threads it starts. Only speed depends on it: where the
+// system refuses, the thread keeps its priority.
+void lowerThisThreadPriority(int increment) {
+  const auto tid = static_cast<id_t>(gettid());
+  errno = 0;
+  const int nice = getpriority(PRIO_PROCESS, tid);
+  if (nice == -1 && errno != 0) return;
+  setpriority(PRIO_PROCESS, tid, std::min(nice + increment, 19));
+}
 
 void checkParentDirectory(const std::string& path, const std::string& what) {
   const fs::path parent = fs::path(path).parent_path();
@@ -348,28 +366,43 @@ void streamFrames(const StreamSpec& spec, const ClipOptions& options,
   });
   ThreadJoiner joiner(queue, render_thread);
 
+  // The encoder runs on a thread of its own, below the render thread's priority, and so do the
+  // x264 threads it starts (a thread inherits its creator's nice value; on Linux that value is
+  // per thread, so the caller's own priority is left alone). The render thread is the stage
+  // that bounds the pipeline; at equal priority the encoder's five threads took about a fifth
+  // of its core, and x264 catches up in the frame queue and its lookahead instead.
   // The output is opened (and the whole speech AAC-encoded) while the render thread sets up its
   // context and renders the first frames; a bad path still fails before any frame is encoded.
   std::unique_ptr<Mp4Writer> mp4;
   std::unique_ptr<RawWriter> raw;
-  if (!options.raw_path.empty()) {
-    raw = std::make_unique<RawWriter>(options.raw_path, spec.width, spec.height);
-  } else {
-    mp4 = std::make_unique<Mp4Writer>(out_path, encode, !audio.empty());
-    if (!audio.empty()) mp4->writeAudio(audio, spec.audio_rate);
-  }
-
   std::size_t written = 0;
-  while (std::optional<Image> img = queue.pop()) {
-    if (mp4) {
-      mp4->writeVideoFrame(*img);
-    } else {
-      raw->writeVideoFrame(*img);
+  std::exception_ptr encode_error;
+  std::thread encode_thread([&] {
+    try {
+      lowerThisThreadPriority(kEncoderNiceIncrement);
+      if (!options.raw_path.empty()) {
+        raw = std::make_unique<RawWriter>(options.raw_path, spec.width, spec.height);
+      } else {
+        mp4 = std::make_unique<Mp4Writer>(out_path, encode, !audio.empty());
+        if (!audio.empty()) mp4->writeAudio(audio, spec.audio_rate);
+      }
+      while (std::optional<Image> img = queue.pop()) {
+        if (mp4) {
+          mp4->writeVideoFrame(*img);
+        } else {
+          raw->writeVideoFrame(*img);
+        }
+        ++written;
+        queue.release(std::move(*img));
+      }
+    } catch (...) {
+      encode_error = std::current_exception();
+      queue.cancel();
     }
-    ++written;
-    queue.release(std::move(*img));
-  }
+  });
+  encode_thread.join();  // its body catches everything: nothing above can skip this
   joiner.join();
+  if (encode_error) std::rethrow_exception(encode_error);
   if (render_error) std::rethrow_exception(render_error);
   if (written != spec.frame_count) {
     throw RenderError(output, "rendered " + std::to_string(written) + " of " +
@@ -445,6 +478,16 @@ synth::Animation renderClip(const synth::Skeleton& skeleton,
   } catch (...) {
     preparing.wait();  // its own error, if any, is dropped: this one came first
     throw;
+  }
+  // While the helper finishes (its GL set-up usually outlasts the synthesis), this thread loads
+  // what the encoder needs, which the writer would otherwise load after the render started.
+  if (options.raw_path.empty()) {
+    try {
+      loadEncoderLibraries();
+    } catch (...) {
+      preparing.wait();
+      throw;
+    }
   }
   std::unique_ptr<BodyRenderer> prepared = preparing.get();
   if (!sameSkeleton(skeleton, anim.skeleton)) prepared.reset();

@@ -1,6 +1,6 @@
 // One animation -> one MP4 clip (or raw RGBA frames), streamed: a render thread renders frames
-// into a bounded queue and the calling thread encodes them, so at most frameQueueCapacity()
-// frames exist at a time, whatever the clip's length.
+// into a bounded queue and an encoder thread (at a lower priority) encodes them, so at most
+// frameQueueCapacity() frames exist at a time, whatever the clip's length.
 #pragma once
 
 #include <cstddef>
@@ -124,7 +124,8 @@ struct StreamSpec {
 
 // Opens the output (options.raw_path, else out_path as MP4 at spec's size with options.encode's
 // codec settings), starts the render thread that calls make_producer() and then produce(k) for
-// every k, encodes on the calling thread, and commits the output(s) only when all went well.
+// every k, encodes them on an encoder thread whose nice value (and its x264 threads') is 10
+// above the caller's, and commits the output(s) on the calling thread only when all went well.
 // An exception on either thread stops both and is rethrown here; nothing is left on disk.
 void streamFrames(const StreamSpec& spec, const ClipOptions& options,
                   const std::function<std::unique_ptr<FrameProducer>()>& make_producer,

@@ -5,11 +5,7 @@
 #include <algorithm>
 
 #include "render/error.h"
-
-extern "C" {
-#include <libavcodec/avcodec.h>
-#include <libavformat/avformat.h>
-}
+#include "render/libav_api.h"
 
 namespace gesturelab::render {
 
@@ -90,7 +86,8 @@ struct Mp4FrameReader::Impl {
   }
 };
 
-Mp4FrameReader::Mp4FrameReader(const std::string& path) : impl_(std::make_unique<Impl>()) {
+Mp4FrameReader::Mp4FrameReader(const std::string& path)
+    : impl_((libav_api::load(), std::make_unique<Impl>())) {
   impl_->path = path;
   AVFormatContext* f = nullptr;
   if (const int r = avformat_open_input(&f, path.c_str(), nullptr, nullptr); r < 0)

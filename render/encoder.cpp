@@ -14,17 +14,9 @@
 #include <string_view>
 
 #include "render/file_io.h"
+#include "render/libav_api.h"
 #include "render/limits.h"
 #include "render/yuv.h"
-
-extern "C" {
-#include <libavcodec/avcodec.h>
-#include <libavformat/avformat.h>
-#include <libavutil/channel_layout.h>
-#include <libavutil/error.h>
-#include <libavutil/opt.h>
-#include <libswresample/swresample.h>
-}
 
 namespace gesturelab::render {
 namespace {
@@ -137,6 +129,8 @@ void validate(const EncodeOptions& o) {
          "must be an AAC sample rate (8000, 11025, ..., 48000, ..., 96000 Hz)");
   }
 }
+
+void loadEncoderLibraries() { libav_api::load(); }
 
 // --- Mp4Writer ------------------------------------------------------------------------------
 
@@ -274,11 +268,12 @@ void Mp4Writer::Impl::openAudio() {
 Mp4Writer::Mp4Writer(const std::string& path, const EncodeOptions& options, bool with_audio) {
   // libav's default log level prints x264's statistics for every file; our errors come back as
   // RenderError, so only libav's own errors are left on stderr.
+  validate(options);
+  libav_api::load();
   static std::once_flag quiet;
   std::call_once(quiet, [] {
     if (av_log_get_level() > AV_LOG_ERROR) av_log_set_level(AV_LOG_ERROR);
   });
-  validate(options);
   impl_ = std::make_unique<Impl>(path, options, with_audio);
   Impl& m = *impl_;
   m.file = renderFileIo([&] { return std::make_unique<base::AtomicFile>(path); });

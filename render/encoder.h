@@ -30,6 +30,11 @@ void validate(const EncodeOptions& options);
 // The x264 preset names accepted by validate(), fastest first.
 const std::vector<std::string>& x264Presets();
 
+// Loads the libav libraries (once per process; render/libav_api.h), which the first Mp4Writer
+// or Mp4FrameReader would otherwise do: a caller with a thread that would wait anyway calls it
+// there. Throws RenderError (subject "libav") when they cannot be loaded.
+void loadEncoderLibraries();
+
 // Writes one MP4 file. The data goes to a base::AtomicFile (an unnamed temporary in the folder of
 // `path`); finish() puts it in place of `path`. A writer destroyed without finish() (an
 // exception, a cancelled render) discards the temporary, so nothing is ever left under `path`
@@ -40,7 +45,7 @@ const std::vector<std::string>& x264Presets();
 // encoders' priming (x264's B-frame delay, AAC's 1024-sample priming).
 //
 // Use: construct, writeAudio() once (only if with_audio, before the first video frame),
-// writeVideoFrame() per frame, finish(). Not thread-safe: use it from one thread.
+// writeVideoFrame() per frame, finish(). Not thread-safe: use it from one thread at a time.
 class Mp4Writer {
  public:
   // Validates `options`, opens the temporary file (RenderError if the directory of `path` is

@@ -2,17 +2,17 @@
 // are gl_context_osmesa.cpp and gl_context_egl.cpp.
 //
 // GL dispatch with both backends in one binary (Mesa 22.3, Debian 12): libOSMesa exports every
-// gl* entry point, and so do glvnd's libOpenGL/libGL; a direct gl* call binds to the first of
-// them the executable links. This library links libOSMesa and glvnd's libEGL only (no libOpenGL,
-// no libGL), so every gl* call is libOSMesa's entry point, which dispatches through the
+// gl* entry point, and so do glvnd's libOpenGL/libGL. The render layer's gl* calls go through
+// render/gl_api.h's table, filled from libOSMesa's exports (it links glvnd's libEGL only: no
+// libOpenGL, no libGL), so every gl* call is libOSMesa's entry point, which dispatches through the
 // per-thread table of Mesa's shared glapi (libglapi.so.0). Both OSMesa and the EGL vendor
 // library libEGL_mesa (its DRI driver) link that same libglapi and set that table on
 // make-current, so the calls reach whichever backend bound the thread last: the render tests
 // check it with pixels, one backend and the other interleaved in one process. Linking
 // libOpenGL first instead sends the calls through glvnd's libGLdispatch, which only EGL
-// updates: OSMesa then draws nothing once an EGL context was bound and unbound. Loading every
-// function through the backend's GetProcAddress would also serve a non-Mesa EGL vendor, at the
-// cost of a function table in the renderer; createEglContext refuses such a vendor instead.
+// updates: OSMesa then draws nothing once an EGL context was bound and unbound. Filling the
+// table per context through the backend's GetProcAddress would also serve a non-Mesa EGL vendor;
+// createEglContext refuses such a vendor instead.
 #include "render/gl_context.h"
 
 #include <memory>

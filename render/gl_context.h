@@ -2,12 +2,13 @@
 // swapped without touching the renderer. A context is current on one thread at a time: use it
 // from one thread, or release() it there before another thread makes it current.
 //
-// GL entry points: the renderer calls gl* functions directly; they resolve to libOSMesa's
-// exports, which dispatch through Mesa's shared glapi (libglapi.so), whose per-thread dispatch
-// table both OSMesa and Mesa's EGL driver set when they make a context current. So contexts of
-// both backends work in one process, on one thread too, provided every make-current and unbind
-// goes through these objects (gl_context.cpp says why). An EGL vendor other than Mesa does not
-// use that dispatch table: createEglContext detects it and refuses.
+// GL entry points: the renderer calls gl* functions through render/gl_api.h, whose table holds
+// libOSMesa's exports (loaded by both backends before their first GL call), which dispatch through
+// Mesa's shared glapi (libglapi.so), whose per-thread dispatch table both OSMesa and Mesa's EGL
+// driver set when they make a context current. So contexts of both backends work in one process, on
+// one thread too, provided every make-current and unbind goes through these objects (gl_context.cpp
+// says why). An EGL vendor other than Mesa does not use that dispatch table: createEglContext
+// detects it and refuses.
 #pragma once
 
 #include <memory>

@@ -8,10 +8,9 @@
 // only when this record names its context, and every bind, unbind or destruction updates it.
 #pragma once
 
-#include <GL/gl.h>
-
 #include <string>
 
+#include "render/gl_api.h"
 #include "render/gl_context.h"
 
 namespace gesturelab::render::detail {

@@ -4,7 +4,6 @@
 // runs it on llvmpipe, as OSMesa; with one, on that GPU's driver.
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
-#include <GL/gl.h>
 
 #include <cstdio>
 #include <cstring>
@@ -13,6 +12,7 @@
 #include <string>
 
 #include "render/error.h"
+#include "render/gl_api.h"
 #include "render/gl_context.h"
 #include "render/gl_context_backend.h"
 
@@ -124,6 +124,7 @@ class EglDisplay {
 class EglContext final : public GlContext {
  public:
   EglContext() : display_(&EglDisplay::get()) {
+    gl_api::load();  // the gl* table: checkDispatch and the renderer call through it
     if (!eglBindAPI(EGL_OPENGL_API)) throw eglFailure("eglBindAPI (OpenGL)");
     const EGLint attribs[] = {EGL_CONTEXT_MAJOR_VERSION,
                               3,
@@ -175,14 +176,14 @@ class EglContext final : public GlContext {
   std::string description() const override { return description_; }
 
  private:
-  // The gl* functions this binary calls are the ones it links (libOSMesa's exports, which
-  // dispatch through Mesa's shared glapi). They reach this context only if the EGL vendor is
+  // The gl* functions this binary calls are libOSMesa's exports (render/gl_api.h), which
+  // dispatch through Mesa's shared glapi. They reach this context only if the EGL vendor is
   // Mesa; another vendor (e.g. NVIDIA's libEGL_nvidia, via glvnd) keeps its own dispatch, and
   // the renderer would draw nothing. Compare the linked glGetString with the vendor's own.
   void checkDispatch() const {
     using GetString = const GLubyte* (*)(GLenum);
     const auto vendor_get_string = reinterpret_cast<GetString>(eglGetProcAddress("glGetString"));
-    const auto* linked = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+    const auto* linked = reinterpret_cast<const char*>(glGetString(GL_VERSION));  // the table's
     const auto* own =
         vendor_get_string ? reinterpret_cast<const char*>(vendor_get_string(GL_VERSION)) : nullptr;
     if (!linked || !own || std::strcmp(linked, own) != 0) {

@@ -1,6 +1,5 @@
 // OSMesa backend of GlContext (Mesa's off-screen interface; with Mesa >= 20 it is the gallium
 // llvmpipe software rasteriser). Mesa 25.1 removed OSMesa; gl_context_egl.cpp is its successor.
-#include <GL/gl.h>
 #include <GL/osmesa.h>
 
 #include <cstdint>
@@ -9,6 +8,7 @@
 #include <vector>
 
 #include "render/error.h"
+#include "render/gl_api.h"
 #include "render/gl_context.h"
 #include "render/gl_context_backend.h"
 
@@ -18,8 +18,30 @@ namespace {
 
 constexpr const char* kSubject = "OSMesa";
 
+// The OSMesa functions this backend calls, from the library that gl_api loads (the gl* table
+// is filled first, so a context made here can be drawn into at once).
+struct OsMesaApi {
+  decltype(&::OSMesaCreateContextAttribs) create_context_attribs;
+  decltype(&::OSMesaMakeCurrent) make_current;
+  decltype(&::OSMesaDestroyContext) destroy_context;
+
+  // Loaded at the first call that succeeds. Throws RenderError ("OSMesa").
+  static const OsMesaApi& get() {
+    static const OsMesaApi api = [] {
+      gl_api::load();
+      return OsMesaApi{reinterpret_cast<decltype(&::OSMesaCreateContextAttribs)>(
+                           gl_api::osmesaSymbol("OSMesaCreateContextAttribs")),
+                       reinterpret_cast<decltype(&::OSMesaMakeCurrent)>(
+                           gl_api::osmesaSymbol("OSMesaMakeCurrent")),
+                       reinterpret_cast<decltype(&::OSMesaDestroyContext)>(
+                           gl_api::osmesaSymbol("OSMesaDestroyContext"))};
+    }();
+    return api;
+  }
+};
+
 struct OsMesaDeleter {
-  void operator()(osmesa_context* ctx) const { OSMesaDestroyContext(ctx); }
+  void operator()(osmesa_context* ctx) const { OsMesaApi::get().destroy_context(ctx); }
 };
 
 class OsMesaContext final : public GlContext {
@@ -40,7 +62,7 @@ class OsMesaContext final : public GlContext {
                            OSMESA_CONTEXT_MINOR_VERSION,
                            3,
                            0};
-    ctx_.reset(OSMesaCreateContextAttribs(attribs, nullptr));
+    ctx_.reset(api_.create_context_attribs(attribs, nullptr));
     if (!ctx_) {
       throw RenderError(kSubject, "cannot create an OpenGL 3.3 core-profile RGBA context");
     }
@@ -61,7 +83,7 @@ class OsMesaContext final : public GlContext {
   void makeCurrent() override {
     if (detail::boundContext() == this) return;
     detail::setBoundContext(nullptr);
-    if (!OSMesaMakeCurrent(ctx_.get(), buffer_.data(), GL_UNSIGNED_BYTE, width_, height_)) {
+    if (!api_.make_current(ctx_.get(), buffer_.data(), GL_UNSIGNED_BYTE, width_, height_)) {
       throw RenderError(kSubject, "cannot make the context current (" + std::to_string(width_) +
                                       "x" + std::to_string(height_) + " RGBA buffer)");
     }
@@ -70,13 +92,14 @@ class OsMesaContext final : public GlContext {
 
   void release() override {
     if (detail::boundContext() != this) return;
-    OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
+    api_.make_current(nullptr, nullptr, 0, 0, 0);
     detail::setBoundContext(nullptr);
   }
 
   std::string description() const override { return description_; }
 
  private:
+  const OsMesaApi& api_ = OsMesaApi::get();
   int width_, height_;
   std::vector<std::uint8_t> buffer_;  // the default framebuffer's colour buffer, RGBA8
   std::unique_ptr<osmesa_context, OsMesaDeleter> ctx_;  // declared after buffer_: freed first

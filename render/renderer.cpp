@@ -18,9 +18,6 @@
 // image top, with no copy.
 #include "render/renderer.h"
 
-#include <GL/gl.h>
-#include <GL/glext.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -33,6 +30,7 @@
 #include <vector>
 
 #include "render/error.h"
+#include "render/gl_api.h"
 #include "render/gl_context.h"
 
 namespace gesturelab::render {

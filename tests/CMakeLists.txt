@@ -48,8 +48,11 @@ add_executable(render_tests
   render/clip_test.cpp
   render/yuv_test.cpp
   render/decoder_test.cpp
+  render/shared_library_test.cpp
 )
-target_link_libraries(render_tests PRIVATE gesturelab::render gesturelab::base GTest::gtest_main gesturelab::options)
+# libav directly too: the tests read back and compare what the render layer wrote with it.
+target_link_libraries(render_tests PRIVATE gesturelab::render gesturelab::base PkgConfig::LIBAV
+                      GTest::gtest_main gesturelab::options)
 gesturelab_test_data(render_tests)
 gtest_discover_tests(render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
 
@@ -152,7 +155,8 @@ if(benchmark_FOUND)
   add_executable(gesturelab_bench bench/synth_bench.cpp bench/render_bench.cpp
                  bench/analysis_bench.cpp)
   target_link_libraries(gesturelab_bench PRIVATE gesturelab::synth gesturelab::render
-                        gesturelab::analysis_stats benchmark::benchmark gesturelab::options)
+                        gesturelab::analysis_stats PkgConfig::LIBAV benchmark::benchmark
+                        gesturelab::options)
   gesturelab_test_data(gesturelab_bench)
   set_target_properties(gesturelab_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 endif()

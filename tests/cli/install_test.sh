@@ -101,7 +101,7 @@ BIN="$T/lone/bin/gesturelab"
 expect_error "no data anywhere" "$T/lone/share/gesturelab.*$T/lone/bin/share/gesturelab" "$T/x.json" synth "$UTT" --out "$T/x.json"
 
 # The Debian package: /usr/bin/gesturelab, /usr/share/gesturelab/..., Depends with the libraries
-# (dpkg-shlibdeps) and the label font.
+# (dpkg-shlibdeps, plus those opened at run time) and the label font.
 if command -v dpkg-deb >/dev/null && (cd "$BUILD" && cpack -G DEB -B "$T/pkg" >"$T/cpack.log" 2>&1); then
   deb=$(ls "$T"/pkg/gesturelab_*.deb 2>/dev/null | head -1)
   if [[ -n "$deb" ]]; then
@@ -111,7 +111,9 @@ if command -v dpkg-deb >/dev/null && (cd "$BUILD" && cpack -G DEB -B "$T/pkg" >"
       grep -q -x -F "$f" "$T/contents" && ok || bad "the package lacks $f"
     done
     depends=$(dpkg-deb -f "$deb" Depends)
-    grep -q fonts-dejavu-core <<<"$depends" && grep -q libavcodec <<<"$depends" && ok ||
+    # libosmesa6 and libavcodec are opened at run time (dlopen): named explicitly, not by shlibdeps.
+    grep -q fonts-dejavu-core <<<"$depends" && grep -q libavcodec <<<"$depends" &&
+      grep -q libosmesa <<<"$depends" && grep -q libswresample <<<"$depends" && ok ||
       bad "package Depends: $depends"
   else
     bad "cpack wrote no gesturelab_*.deb: $(cat "$T/cpack.log")"

@@ -4,7 +4,6 @@
 // render/gl_context.cpp).
 #include "render/gl_context.h"
 
-#include <GL/gl.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,6 +16,7 @@
 #include <vector>
 
 #include "render/error.h"
+#include "render/gl_api.h"
 #include "render/image.h"
 #include "render/renderer.h"
 #include "synth/animation.h"
