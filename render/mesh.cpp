@@ -346,10 +346,14 @@ void MannequinBuilder::arm(synth::Side side) {
   // The shoulder cap is a sphere about the shoulder joint, which the arm's rotation leaves as it
   // is: it rides on the clavicle (which breathing raises; in the renderer's arm layer).
   part(p + "shoulder", p + "clavicle", Material::Sleeve).sphere(shoulder, 0.058 * s, 16, 10);
+  // Ten sides: at 640x480 a sleeve is some 19 px in radius, so a ten-sided silhouette departs
+  // from the circle by under a pixel, and the per-pixel normals keep the shading round. Each side
+  // is a pair of long thin triangles, which llvmpipe's multisampled rasteriser pays for per block
+  // they cross: with 14 sides the whole render took some 6-12 % longer (tests/bench render_bench).
   part(p + "upper_arm", p + "shoulder", Material::Sleeve)
-      .capsule(shoulder, elbow, 0.047 * s, 0.040 * s, 14, 2);
+      .capsule(shoulder, elbow, 0.047 * s, 0.040 * s, 10, 2);
   part(p + "forearm", p + "elbow", Material::Sleeve)
-      .capsule(elbow, wrist, 0.039 * s, 0.030 * s, 14, 2);
+      .capsule(elbow, wrist, 0.039 * s, 0.030 * s, 10, 2);
 
   // Hand (wrist to fingertips), scaled with the hand length (wrist to middle fingertip).
   const dvec3 mid1 = pos(p + "middle1");

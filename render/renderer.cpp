@@ -26,6 +26,7 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <span>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -209,6 +210,7 @@ GlName makeStorage(GLenum format, int samples, int width, int height) {
 struct Rect {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
   bool empty() const { return x1 <= x0 || y1 <= y0; }
+  long area() const { return empty() ? 0 : static_cast<long>(x1 - x0) * (y1 - y0); }
   bool intersects(const Rect& o) const {
     return !empty() && !o.empty() && x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1;
   }
@@ -224,15 +226,32 @@ Rect unite(const Rect& a, const Rect& b) {
 // Which pass draws a part (see RenderOptions::cache_static_layer): the trunk is in both cached
 // layers, the head in the head layer; the face's moving parts (mouth and eyes, whose slots
 // change with speech and blinks) and the arms are drawn every frame. Moving parts are bounded in
-// groups so that the rectangles restored and resolved per frame stay small (an arm's hangs
-// beside the trunk).
+// groups (Region) so that the rectangles restored and resolved per frame stay small: an arm's
+// hangs beside the trunk, and an arm is bounded per segment, so that a bent arm's rectangles
+// leave out the empty corner between its upper arm and its forearm.
 enum class Layer : std::uint8_t { Static, Head, Face, RightArm, LeftArm };
 using LayerSet = std::uint8_t;  // bit (1 << Layer)
 constexpr LayerSet bit(Layer l) { return static_cast<LayerSet>(1u << static_cast<unsigned>(l)); }
 constexpr LayerSet kAllLayers = bit(Layer::Static) | bit(Layer::Head) | bit(Layer::Face) |
                                 bit(Layer::RightArm) | bit(Layer::LeftArm);
-constexpr std::array<Layer, 4> kMovableLayers = {Layer::Head, Layer::Face, Layer::RightArm,
-                                                 Layer::LeftArm};
+// The screen regions of the moving parts, each bounded on its own: the head, the face, and per
+// arm the upper arm (clavicle, shoulder cap, upper arm), the forearm and the hand (wrist to
+// fingertips).
+enum class Region : std::uint8_t {
+  Head,
+  Face,
+  RightUpperArm,
+  RightForearm,
+  RightHand,
+  LeftUpperArm,
+  LeftForearm,
+  LeftHand
+};
+constexpr std::size_t kRegions = 8;
+// The layer whose parts each region bounds.
+constexpr std::array<Layer, kRegions> kRegionLayer = {
+    Layer::Head,     Layer::Face,    Layer::RightArm, Layer::RightArm,
+    Layer::RightArm, Layer::LeftArm, Layer::LeftArm,  Layer::LeftArm};
 // The cached layers: which parts each holds; the others are drawn over it per frame.
 enum class Cache : std::uint8_t { Trunk, Head };
 constexpr std::size_t kCaches = 2;
@@ -277,6 +296,24 @@ std::vector<Layer> jointLayers(const synth::Skeleton& skeleton) {
       l = layer_of[static_cast<std::size_t>(joint.parent)];
   }
   return layer_of;
+}
+
+// The region that bounds a part of moving layer `layer` on `joint`: an arm's part is in the
+// hand's region from the wrist down, the forearm's on the elbow, else the upper arm's.
+Region regionOf(const synth::Skeleton& skeleton, int joint, Layer layer) {
+  if (layer == Layer::Head) return Region::Head;
+  if (layer == Layer::Face) return Region::Face;
+  const bool right = layer == Layer::RightArm;
+  const auto endsWith = [](const std::string& name, std::string_view suffix) {
+    return name.size() >= suffix.size() &&
+           name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  for (int j = joint; j >= 0; j = skeleton.joints[static_cast<std::size_t>(j)].parent) {
+    const std::string& name = skeleton.joints[static_cast<std::size_t>(j)].name;
+    if (endsWith(name, "_wrist")) return right ? Region::RightHand : Region::LeftHand;
+    if (endsWith(name, "_elbow")) return right ? Region::RightForearm : Region::LeftForearm;
+  }
+  return right ? Region::RightUpperArm : Region::LeftUpperArm;
 }
 
 // The smallest even image size (the renderer's frames have even sides, for yuv420 video).
@@ -333,6 +370,7 @@ struct BodyRenderer::Impl {
     std::vector<std::size_t> slots;  // every slot its vertices reference
     glm::dvec3 lo, hi;               // bounding box, rest-pose world coordinates
     Layer layer = Layer::Static;
+    Region region = Region::Head;  // the region it is bounded in (parts of a moving layer)
   };
   std::vector<PartBox> part_boxes;
 
@@ -342,8 +380,8 @@ struct BodyRenderer::Impl {
   // of what it draws now and what the previous frame drew.
   enum class Mode { None, Direct, LayeredTrunk, LayeredHead } last_mode = Mode::None;
   Rect last_direct;
-  std::array<Rect, kMovableLayers.size()> last_bounds;  // per kMovableLayers entry
-  LayerSet last_drawn = 0;  // the layers a layered frame drew over its cached layer
+  std::array<Rect, kRegions> last_bounds;  // per Region
+  LayerSet last_drawn = 0;                 // the layers a layered frame drew over its cached layer
   bool have_previous = false;
   std::vector<glm::dvec3> rest;  // rest-pose world position per joint
 
@@ -354,32 +392,60 @@ struct BodyRenderer::Impl {
   // boxes, and a projection (in front of the camera) keeps convex hulls.
   // Only parts whose layer is in `layers` count; no part: an empty rectangle.
   Rect screenBounds(LayerSet layers) const {
-    const int w = options.width, h = options.height;
-    double x0 = w, y0 = h, x1 = 0, y1 = 0;
+    Extent e;
     for (const PartBox& b : part_boxes) {
-      if ((layers & bit(b.layer)) == 0) continue;
-      for (const std::size_t slot : b.slots) {
-        const glm::dmat4 m = view_proj * skin[slot];
-        for (int c = 0; c < 8; ++c) {
-          const glm::dvec4 corner((c & 1) ? b.hi.x : b.lo.x, (c & 2) ? b.hi.y : b.lo.y,
-                                  (c & 4) ? b.hi.z : b.lo.z, 1.0);
-          const glm::dvec4 clip = m * corner;
-          if (clip.w <= kNearPlane) return {0, 0, w, h};  // at or behind the near plane
-          const double cx = (clip.x / clip.w + 1.0) * 0.5 * w;
-          const double cy = (1.0 - clip.y / clip.w) * 0.5 * h;
-          x0 = std::min(x0, cx);
-          x1 = std::max(x1, cx);
-          y0 = std::min(y0, cy);
-          y1 = std::max(y1, cy);
+      if ((layers & bit(b.layer)) != 0) extend(e, b);
+    }
+    return toRect(e);
+  }
+
+  // screenBounds of each region's parts (as screenBounds; an empty region: an empty rectangle).
+  std::array<Rect, kRegions> regionBounds() const {
+    std::array<Extent, kRegions> e{};
+    for (const PartBox& b : part_boxes) {
+      if (b.layer != Layer::Static) extend(e[static_cast<std::size_t>(b.region)], b);
+    }
+    std::array<Rect, kRegions> r{};
+    for (std::size_t k = 0; k < kRegions; ++k) r[k] = toRect(e[k]);
+    return r;
+  }
+
+  // Window-coordinate extremes of projected corners; `whole`: a corner was at or behind the
+  // near plane (the rectangle is then the whole image).
+  struct Extent {
+    double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+    bool whole = false;
+  };
+  void extend(Extent& e, const PartBox& b) const {
+    const int w = options.width, h = options.height;
+    for (const std::size_t slot : b.slots) {
+      const glm::dmat4 m = view_proj * skin[slot];
+      for (int c = 0; c < 8; ++c) {
+        const glm::dvec4 corner((c & 1) ? b.hi.x : b.lo.x, (c & 2) ? b.hi.y : b.lo.y,
+                                (c & 4) ? b.hi.z : b.lo.z, 1.0);
+        const glm::dvec4 clip = m * corner;
+        if (clip.w <= kNearPlane) {
+          e.whole = true;
+          return;
         }
+        const double cx = (clip.x / clip.w + 1.0) * 0.5 * w;
+        const double cy = (1.0 - clip.y / clip.w) * 0.5 * h;
+        e.x0 = std::min(e.x0, cx);
+        e.x1 = std::max(e.x1, cx);
+        e.y0 = std::min(e.y0, cy);
+        e.y1 = std::max(e.y1, cy);
       }
     }
-    if (x1 < x0) return {};
+  }
+  Rect toRect(const Extent& e) const {
+    const int w = options.width, h = options.height;
+    if (e.whole) return {0, 0, w, h};
+    if (e.x1 < e.x0) return {};
     Rect r;
-    r.x0 = std::clamp(static_cast<int>(std::floor(x0)) - 2, 0, w);
-    r.y0 = std::clamp(static_cast<int>(std::floor(y0)) - 2, 0, h);
-    r.x1 = std::clamp(static_cast<int>(std::ceil(x1)) + 2, r.x0, w);
-    r.y1 = std::clamp(static_cast<int>(std::ceil(y1)) + 2, r.y0, h);
+    r.x0 = std::clamp(static_cast<int>(std::floor(e.x0)) - 2, 0, w);
+    r.y0 = std::clamp(static_cast<int>(std::floor(e.y0)) - 2, 0, h);
+    r.x1 = std::clamp(static_cast<int>(std::ceil(e.x1)) + 2, r.x0, w);
+    r.y1 = std::clamp(static_cast<int>(std::ceil(e.y1)) + 2, r.y0, h);
     return r;
   }
 
@@ -551,6 +617,7 @@ void BodyRenderer::Impl::buildGeometry(Impl& d) {
         if (layer_of[slot] != Layer::Static) box.layer = layer_of[slot];
       }
     }
+    if (box.layer != Layer::Static) box.region = regionOf(skeleton, part.joint, box.layer);
     for (std::size_t c = 0; c < kCaches; ++c) {
       if ((kCachedLayers[c] & bit(box.layer)) == 0) continue;
       std::vector<std::size_t>& slots = d.caches[c].slots;
@@ -747,14 +814,18 @@ void drawRange(GLsizei first, GLsizei count) {
       reinterpret_cast<const void*>(static_cast<std::size_t>(first) * sizeof(std::uint32_t)));
 }
 
-// Merges overlapping rectangles of regions[0, n) until none overlap; returns the new count.
-std::size_t mergeOverlapping(std::span<Rect> regions, std::size_t n) {
+// Merges two rectangles of regions[0, n) into their bounding rectangle wherever that covers no
+// more pixels than the two do apart (their overlap counted twice, as restoring and resolving
+// both would), until no such pair is left; returns the new count. Rectangles left overlapping
+// are restored and resolved twice there, which gives the same pixels.
+std::size_t mergeWhereCheaper(std::span<Rect> regions, std::size_t n) {
   for (bool merged = true; merged;) {
     merged = false;
     for (std::size_t i = 0; i < n && !merged; ++i) {
       for (std::size_t j = i + 1; j < n && !merged; ++j) {
-        if (!regions[i].intersects(regions[j])) continue;
-        regions[i] = unite(regions[i], regions[j]);
+        const Rect both = unite(regions[i], regions[j]);
+        if (both.area() > regions[i].area() + regions[j].area()) continue;
+        regions[i] = both;
         regions[j] = regions[--n];
         merged = true;
       }
@@ -838,20 +909,19 @@ void BodyRenderer::Impl::drawLayered(Impl& d, GLuint work, Cache which) {
   const CachedLayer& cache = d.caches[c];
   const Mode mode = which == Cache::Trunk ? Mode::LayeredTrunk : Mode::LayeredHead;
   const LayerSet drawn = static_cast<LayerSet>(kAllLayers & ~kCachedLayers[c]);
-  std::array<Rect, kMovableLayers.size()> bounds{}, regions{};
+  const std::array<Rect, kRegions> bounds = d.regionBounds();
+  std::array<Rect, kRegions> regions{};
   std::size_t n = 0;
-  for (std::size_t l = 0; l < kMovableLayers.size(); ++l) {
-    const LayerSet b = bit(kMovableLayers[l]);
-    bounds[l] = d.screenBounds(b);
-    if (((drawn | d.last_drawn) & b) == 0) continue;
-    regions[n] = unite(bounds[l], d.last_bounds[l]);
+  for (std::size_t k = 0; k < kRegions; ++k) {
+    if (((drawn | d.last_drawn) & bit(kRegionLayer[k])) == 0) continue;
+    regions[n] = unite(bounds[k], d.last_bounds[k]);
     if (!regions[n].empty()) ++n;
   }
   if (d.last_mode != Mode::LayeredTrunk && d.last_mode != Mode::LayeredHead) {
     regions[0] = full;
     n = 1;
   }
-  n = mergeOverlapping(regions, n);
+  n = mergeWhereCheaper(regions, n);
   glDisable(GL_SCISSOR_TEST);
   for (std::size_t i = 0; i < n; ++i) {
     blitRect(cache.fbo.get(), work, regions[i], GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
