@@ -2,9 +2,6 @@
 
 #include <sqlite3.h>
 
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -13,6 +10,8 @@
 #include <unordered_map>
 
 #include "analysis/error.h"
+#include "base/file_io.h"
+#include "base/sqlite_file.h"
 
 namespace gesturelab::analysis {
 
@@ -44,8 +43,6 @@ std::optional<TrialKind> trialKind(std::string_view name) {
 
 namespace {
 
-namespace fs = std::filesystem;
-
 struct DbClose {
   void operator()(sqlite3* db) const { sqlite3_close_v2(db); }
 };
@@ -65,23 +62,6 @@ const std::vector<std::pair<std::string, std::vector<std::string>>> kRequired = 
      {"participant_id", "trial_idx", "answered_at", "rt_ms", "dimension", "direction", "ranking",
       "plays"}},
 };
-
-// `path` as a file: URI (RFC 3986 percent-encoding of everything but unreserved characters and
-// '/'), absolute so that a relative path with a ':' cannot be read as a URI scheme.
-std::string fileUri(const std::string& path, const std::string& query) {
-  const std::string abs = fs::absolute(path).lexically_normal().string();
-  std::string uri = "file:";
-  for (unsigned char c : abs) {
-    if (std::isalnum(c) || c == '-' || c == '.' || c == '_' || c == '~' || c == '/') {
-      uri += static_cast<char>(c);
-    } else {
-      char buf[4];
-      std::snprintf(buf, sizeof buf, "%%%02X", c);
-      uri += buf;
-    }
-  }
-  return uri + "?" + query;
-}
 
 std::string quote(const std::string& s) { return "'" + s + "'"; }
 
@@ -112,36 +92,15 @@ class Reader {
   [[noreturn]] void fail(const std::string& message) const { throw AnalysisError(path_, message); }
 
   void open() {
-    std::error_code ec;
-    if (!fs::exists(path_, ec)) fail("no such file");
-    if (!fs::is_regular_file(path_, ec)) fail("not a regular file");
-    // The header (sqlite.org/fileformat.html §1.3): the magic string, and bytes 18 and 19 (the
-    // write and read format versions) are 2 for a WAL database.
-    std::ifstream in(path_, std::ios::binary);
-    if (!in) fail("cannot be read");
-    char header[100] = {};
-    in.read(header, sizeof header);
-    const std::streamsize got = in.gcount();
-    if (got == 0) fail("empty file: not a GestureLab study database");
-    if (got < 100 || std::string_view(header, 16) != std::string_view("SQLite format 3\0", 16))
-      fail("not a SQLite database");
-    const bool wal = header[18] == 2 || header[19] == 2;
-    std::string query = "mode=ro";
-    if (wal) {
-      const bool has_wal = fs::exists(path_ + "-wal", ec);
-      const bool has_shm = fs::exists(path_ + "-shm", ec);
-      if (has_wal && !has_shm)
-        fail(
-            "a WAL database with a -wal file but no -shm (not closed cleanly); reading it would "
-            "create the -shm beside it: open it once with the study runner or sqlite3 to recover "
-            "it");
-      // Closed cleanly: everything is in the main file, and immutable=1 keeps SQLite from
-      // creating a -wal and -shm beside it.
-      if (!has_wal) query += "&immutable=1";
+    std::string uri;
+    try {
+      uri = base::readOnlySqliteUri(path_);
+    } catch (const base::FileError& e) {
+      fail(e.message());
     }
     sqlite3* db = nullptr;
-    const int rc = sqlite3_open_v2(fileUri(path_, query).c_str(), &db,
-                                   SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr);
+    const int rc =
+        sqlite3_open_v2(uri.c_str(), &db, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr);
     db_.reset(db);
     if (rc != SQLITE_OK) fail(std::string("cannot open read-only: ") + sqlite3_errstr(rc));
     sqlite3_extended_result_codes(db_.get(), 1);

@@ -1,5 +1,5 @@
 // HTML text escaping, shared by the pages the modules write (the stimulus set's preview.html,
-// the analysis's report.html).
+// the analysis's report.html, the study server's admin page).
 #pragma once
 
 #include <string>
@@ -7,8 +7,8 @@
 
 namespace gesturelab::base {
 
-// `s` with &, <, > and " replaced by their character references: safe as HTML text and inside a
-// double-quoted attribute value.
+// `s` with &, <, >, " and ' replaced by their character references: safe as HTML text and
+// inside an attribute value quoted either way.
 inline std::string htmlEscape(std::string_view s) {
   std::string out;
   out.reserve(s.size());
@@ -25,6 +25,9 @@ inline std::string htmlEscape(std::string_view s) {
         break;
       case '"':
         out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
         break;
       default:
         out += c;

@@ -22,4 +22,4 @@ target_include_directories(gesturelab_study_runner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gesturelab_study_runner PUBLIC gesturelab::study
                       PRIVATE SQLite::SQLite3 nlohmann_json::nlohmann_json PkgConfig::HTTPLIB
                       OpenSSL::Crypto Threads::Threads gesturelab::options pugixml::pugixml
-                      gesturelab::stimuli_manifest)
+                      gesturelab::stimuli_manifest gesturelab::base)

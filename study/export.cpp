@@ -2,19 +2,15 @@
 
 #include <sqlite3.h>
 
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <memory>
-#include <string_view>
 
+#include "base/file_io.h"
+#include "base/sqlite_file.h"
 #include "study/error.h"
 #include "study/store.h"
 
 namespace gesturelab::study {
 namespace {
-
-namespace fs = std::filesystem;
 
 struct DbClose {
   void operator()(sqlite3* db) const { sqlite3_close_v2(db); }
@@ -44,22 +40,6 @@ bool hasTable(sqlite3* db, const char* table) {
   Stmt stmt(s);
   sqlite3_bind_text(s, 1, table, -1, SQLITE_STATIC);
   return sqlite3_step(s) == SQLITE_ROW;
-}
-
-// A file: URI of `path` with `query` (every byte outside the unreserved set percent-encoded).
-std::string fileUri(const std::string& path, const std::string& query) {
-  const std::string abs = fs::absolute(path).lexically_normal().string();
-  std::string uri = "file:";
-  for (const unsigned char c : abs) {
-    if (std::isalnum(c) || c == '-' || c == '.' || c == '_' || c == '~' || c == '/') {
-      uri += static_cast<char>(c);
-    } else {
-      char buf[4];
-      std::snprintf(buf, sizeof buf, "%%%02X", c);
-      uri += buf;
-    }
-  }
-  return uri + "?" + query;
 }
 
 constexpr const char* kColumns[] = {"participant_id",
@@ -132,32 +112,15 @@ std::string exportResponsesCsv(sqlite3* db, const std::string& path) {
 }
 
 std::string exportResponsesCsvFile(const std::string& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw StudyError(path, "no such file");
-  if (!fs::is_regular_file(path, ec)) throw StudyError(path, "not a regular file");
-  // The header (sqlite.org/fileformat.html section 1.3): the magic string; bytes 18 and 19 (the
-  // write and read format versions) are 2 for a WAL database.
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw StudyError(path, "cannot be read");
-  char header[100] = {};
-  in.read(header, sizeof header);
-  if (in.gcount() < 100 ||
-      std::string_view(header, 16) != std::string_view("SQLite format 3\0", 16))
-    throw StudyError(path, "not a SQLite database (not a study database)");
-  std::string query = "mode=ro";
-  if (header[18] == 2 || header[19] == 2) {
-    const bool has_wal = fs::exists(path + "-wal", ec);
-    const bool has_shm = fs::exists(path + "-shm", ec);
-    if (has_wal && !has_shm)
-      throw StudyError(path,
-                       "a WAL database with a -wal file but no -shm (not closed cleanly); reading "
-                       "it would create the -shm beside it: open it once with the study runner "
-                       "or sqlite3 to recover it");
-    if (!has_wal) query += "&immutable=1";
+  std::string uri;
+  try {
+    uri = base::readOnlySqliteUri(path);
+  } catch (const base::FileError& e) {
+    throw StudyError(path, e.message());
   }
   sqlite3* raw = nullptr;
-  const int rc = sqlite3_open_v2(fileUri(path, query).c_str(), &raw,
-                                 SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr);
+  const int rc =
+      sqlite3_open_v2(uri.c_str(), &raw, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr);
   Db db(raw);
   if (rc != SQLITE_OK)
     throw StudyError(path, std::string("cannot open read-only: ") + sqlite3_errstr(rc));

@@ -27,6 +27,7 @@
 #include <sstream>
 #include <thread>
 
+#include "base/html.h"
 #include "study/definition.h"
 #include "study/error.h"
 #include "study/manifest.h"
@@ -97,32 +98,6 @@ bool plainText(const std::string& v, std::size_t max) {
     const auto u = static_cast<unsigned char>(c);
     return u < 0x20 || u == 0x7f;
   });
-}
-
-std::string htmlEscape(const std::string& v) {
-  std::string out;
-  for (const char c : v) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 std::string percentEncode(const std::string& v) {
@@ -1266,11 +1241,11 @@ struct StudyServer::Impl {
       const auto str = [](const json& v) {
         return v.is_null() ? std::string() : v.get<std::string>();
       };
-      h << "<tr><td>" << htmlEscape(str(p["id"])) << "</td><td>"
-        << htmlEscape(str(p["external_id"])) << "</td><td>" << p["list"] << "</td><td>"
-        << htmlEscape(str(p["created_at"])) << "</td><td>" << p["answered"] << " / " << p["trials"]
-        << "</td><td>" << htmlEscape(str(p["last_answer_at"])) << "</td><td>"
-        << htmlEscape(str(p["completed_at"])) << "</td><td>" << p["attention_failed"] << " / "
+      h << "<tr><td>" << base::htmlEscape(str(p["id"])) << "</td><td>"
+        << base::htmlEscape(str(p["external_id"])) << "</td><td>" << p["list"] << "</td><td>"
+        << base::htmlEscape(str(p["created_at"])) << "</td><td>" << p["answered"] << " / "
+        << p["trials"] << "</td><td>" << base::htmlEscape(str(p["last_answer_at"])) << "</td><td>"
+        << base::htmlEscape(str(p["completed_at"])) << "</td><td>" << p["attention_failed"] << " / "
         << p["attention_checks"] << (p["ended"].is_null() ? "" : " (ended)") << "</td></tr>";
     }
     h << "</table></body></html>\n";
