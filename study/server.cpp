@@ -745,8 +745,13 @@ struct StudyServer::Impl {
     // to 40 ms: the median answer took 45 ms instead of 4 in the paced benchmark. Browsers set
     // TCP_NODELAY on their side too.
     http.set_tcp_nodelay(true);
+    // SO_REUSEADDR only, not httplib's default SO_REUSEPORT: with that, a second server started
+    // on a port already serving binds it too, and the kernel splits the participants between the
+    // two (two databases). SO_REUSEADDR still lets a restarted server bind at once while the old
+    // connections linger in TIME_WAIT.
     http.set_socket_options([this](int sock) {
-      httplib::default_socket_options(sock);
+      const int yes = 1;
+      setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
       listen_fd = sock;  // the listening socket: the only one the server's options are set on
     });
 

@@ -431,6 +431,30 @@ TEST(StudyServer, RestartResumesAtTheFirstUnansweredTrial) {
   EXPECT_EQ(post(c, s, "/api/answer", answerFor(t)), 200);
 }
 
+TEST(StudyServer, ASecondServerOnAPortInUseIsRefusedAndARestartBindsAtOnce) {
+  Fixture a, b;
+  int port = 0;
+  {
+    Running run(a.options());
+    port = run.server().port();
+    httplib::Client c = run.client();
+    ASSERT_EQ(c.Get("/api/study")->status, 200);  // a connection, left in TIME_WAIT after
+    ServerOptions other = b.options();
+    other.port = port;
+    try {
+      StudyServer second(other);
+      FAIL() << "a second server bound port " << port;
+    } catch (const StudyError& e) {
+      EXPECT_NE(std::string(e.what()).find("cannot bind the address"), std::string::npos)
+          << e.what();
+    }
+  }
+  ServerOptions again = a.options();
+  again.port = port;
+  Running restarted(again);
+  EXPECT_EQ(restarted.server().port(), port);
+}
+
 TEST(StudyServer, RateLimitPerClient) {
   Fixture f;
   ServerOptions o = f.options();
