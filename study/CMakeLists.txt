@@ -6,7 +6,7 @@ add_library(gesturelab_study error.cpp sqlite.cpp store.cpp simulate.cpp observe
 add_library(gesturelab::study ALIAS gesturelab_study)
 target_include_directories(gesturelab_study PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gesturelab_study PRIVATE SQLite::SQLite3 nlohmann_json::nlohmann_json
-                      gesturelab::options)
+                      gesturelab::base gesturelab::options)
 
 # gesturelab::study_runner — the study runner: the stimulus set's manifest as the runner reads
 # it, the study definition (XML), the randomisation, the runner's database tables, the CSV export,

@@ -2,24 +2,12 @@
 
 #include <sqlite3.h>
 
-#include <memory>
-
-#include "base/file_io.h"
-#include "base/sqlite_file.h"
 #include "study/error.h"
+#include "study/sqlite.h"
 #include "study/store.h"
 
 namespace gesturelab::study {
 namespace {
-
-struct DbClose {
-  void operator()(sqlite3* db) const { sqlite3_close_v2(db); }
-};
-struct StmtFinalize {
-  void operator()(sqlite3_stmt* s) const { sqlite3_finalize(s); }
-};
-using Db = std::unique_ptr<sqlite3, DbClose>;
-using Stmt = std::unique_ptr<sqlite3_stmt, StmtFinalize>;
 
 // RFC 4180: a field with a comma, quote, CR or LF is quoted, its quotes doubled.
 std::string csvField(const std::string& v) {
@@ -37,7 +25,7 @@ bool hasTable(sqlite3* db, const char* table) {
   if (sqlite3_prepare_v2(db, "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = ?1", -1,
                          &s, nullptr) != SQLITE_OK)
     return false;
-  Stmt stmt(s);
+  const Statement stmt(s);
   sqlite3_bind_text(s, 1, table, -1, SQLITE_STATIC);
   return sqlite3_step(s) == SQLITE_ROW;
 }
@@ -90,7 +78,7 @@ std::string exportResponsesCsv(sqlite3* db, const std::string& path) {
   sqlite3_stmt* raw = nullptr;
   if (sqlite3_prepare_v2(db, sql.c_str(), -1, &raw, nullptr) != SQLITE_OK)
     throw StudyError(path, std::string("cannot read the responses: ") + sqlite3_errmsg(db));
-  Stmt s(raw);
+  const Statement s(raw);
   std::string out;
   for (std::size_t i = 0; i < std::size(kColumns); ++i)
     out += (i ? "," : "") + std::string(kColumns[i]);
@@ -112,20 +100,8 @@ std::string exportResponsesCsv(sqlite3* db, const std::string& path) {
 }
 
 std::string exportResponsesCsvFile(const std::string& path) {
-  std::string uri;
-  try {
-    uri = base::readOnlySqliteUri(path);
-  } catch (const base::FileError& e) {
-    throw StudyError(path, e.message());
-  }
-  sqlite3* raw = nullptr;
-  const int rc =
-      sqlite3_open_v2(uri.c_str(), &raw, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr);
-  Db db(raw);
-  if (rc != SQLITE_OK)
-    throw StudyError(path, std::string("cannot open read-only: ") + sqlite3_errstr(rc));
-  sqlite3_busy_timeout(raw, kBusyTimeoutMs);
-  return exportResponsesCsv(raw, path);
+  const Db db = Db::openReadOnly(path);
+  return exportResponsesCsv(db.get(), path);
 }
 
 }  // namespace gesturelab::study

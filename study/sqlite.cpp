@@ -4,6 +4,8 @@
 
 #include <utility>
 
+#include "base/file_io.h"
+#include "base/sqlite_file.h"
 #include "study/error.h"
 #include "study/store.h"
 
@@ -56,6 +58,24 @@ Db Db::open(const std::string& path) {
   const int rc = sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr);
   d.db_.reset(db);  // also on failure: SQLite allocates the handle that carries the message
   if (rc != SQLITE_OK) d.fail("cannot open");
+  return d;
+}
+
+Db Db::openReadOnly(const std::string& path) {
+  std::string uri;
+  try {
+    uri = base::readOnlySqliteUri(path);
+  } catch (const base::FileError& e) {
+    throw StudyError(path, e.message());
+  }
+  Db d;
+  d.path_ = path;
+  sqlite3* db = nullptr;
+  const int rc = sqlite3_open_v2(uri.c_str(), &db, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr);
+  d.db_.reset(db);
+  if (rc != SQLITE_OK)
+    throw StudyError(path, std::string("cannot open read-only: ") + sqlite3_errstr(rc));
+  sqlite3_busy_timeout(db, kBusyTimeoutMs);
   return d;
 }
 

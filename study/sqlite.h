@@ -67,6 +67,11 @@ class Db {
   // Opens the existing file `path` for reading and writing (never creates it); throws
   // StudyError(path, "cannot open: MESSAGE").
   static Db open(const std::string& path);
+  // Opens the existing database file `path` read-only without writing anything beside it
+  // (base::readOnlySqliteUri: its checks, and immutable=1 for a cleanly closed WAL database),
+  // with the busy timeout kBusyTimeoutMs; throws StudyError(path, the check's message) or
+  // StudyError(path, "cannot open read-only: MESSAGE").
+  static Db openReadOnly(const std::string& path);
   Db(Db&&) noexcept = default;
   Db& operator=(Db&&) noexcept = default;
   ~Db() = default;
