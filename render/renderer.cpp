@@ -211,9 +211,6 @@ struct Rect {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
   bool empty() const { return x1 <= x0 || y1 <= y0; }
   long area() const { return empty() ? 0 : static_cast<long>(x1 - x0) * (y1 - y0); }
-  bool intersects(const Rect& o) const {
-    return !empty() && !o.empty() && x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1;
-  }
 };
 
 // The bounding rectangle of a and b (an empty one adds nothing).
