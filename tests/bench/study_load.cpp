@@ -178,6 +178,22 @@ struct LoadResult {
   std::size_t requests = 0;
 };
 
+// Joins the clients, stops the server, and counts what they sent (read after the join) and what
+// it stored; the time runs from t0 to the last client's end.
+LoadResult finish(std::vector<std::thread>& clients, Server& s, Clock::time_point t0,
+                  const std::atomic<int>& acked, const std::atomic<int>& failed,
+                  const std::atomic<std::size_t>& sent) {
+  for (std::thread& t : clients) t.join();
+  LoadResult r;
+  r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  s.stop();
+  r.acked = acked;
+  r.failed = failed;
+  r.requests = sent;
+  r.stored = storedAnswers(s.o.db_path);
+  return r;
+}
+
 bool report(const char* mode, const LoadResult& r, Samples& answers, Samples& requests) {
   answers.sort();
   requests.sort();
@@ -214,14 +230,7 @@ bool flatOut(int participants) {
       answers.add(ans_ms);
       requests.add(req_ms);
     });
-  for (std::thread& t : clients) t.join();
-  LoadResult r;
-  r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-  s.stop();
-  r.acked = acked;
-  r.failed = failed;
-  r.requests = sent;
-  r.stored = storedAnswers(s.o.db_path);
+  const LoadResult r = finish(clients, s, t0, acked, failed, sent);
   std::printf("study_load flat-out: %d participants, one whole session each, no think time\n",
               participants);
   return report("flat-out", r, answers, requests);
@@ -257,14 +266,7 @@ bool paced(int participants, double rate, double seconds) {
       requests.add(req_ms);
       lag.add(lag_ms);
     });
-  for (std::thread& t : clients) t.join();
-  LoadResult r;
-  r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-  s.stop();
-  r.acked = acked;
-  r.failed = failed;
-  r.requests = sent;
-  r.stored = storedAnswers(s.o.db_path);
+  const LoadResult r = finish(clients, s, t0, acked, failed, sent);
   lag.sort();
   std::printf(
       "study_load paced: %d participants offering %.0f answers/s (one every %.3f s each) for "
