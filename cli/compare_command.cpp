@@ -12,6 +12,9 @@
 #include <tuple>
 #include <utility>
 
+#include "cli/study_simulate_command.h"
+#include "study/observer.h"
+#include "study/simulate.h"
 #include "synth/apml.h"
 #include "synth/error.h"
 #include "synth/export.h"
@@ -287,6 +290,73 @@ void printSignatures(std::ostream& out, const std::vector<SignatureTable>& table
   }
 }
 
+void printObserver(std::ostream& out, const std::vector<ObserverTable>& tables, bool csv) {
+  const study::ObserverModel model = study::cameraObserverModel();
+  if (csv) {
+    out << "model,utterance,dimension,value,cue,neutral,end,z\n";
+    for (const ObserverTable& t : tables)
+      for (const ObserverTable::Row& r : t.rows)
+        for (int c = 0; c < 6; ++c)
+          out << t.model << "," << csvField(t.utterance) << "," << study::kDimensions[r.dimension]
+              << "," << num(r.value) << "," << study::kDimensions[c] << "," << num(t.neutral[c])
+              << "," << num(r.cues[c]) << "," << num((r.cues[c] - t.neutral[c]) / model.jnd[c])
+              << "\n";
+    return;
+  }
+  std::vector<study::LabelledPair> pairs;
+  for (const ObserverTable& t : tables) {
+    out << "Camera observer: " << t.utterance << ", model " << t.model
+        << " (cue change against neutral, in jnds; * the dimension's own cue)\n";
+    out << format("  %-10s", "");
+    for (std::string_view d : study::kDimensions) out << format(" %8.*s", 3, d.data());
+    out << "\n";
+    for (const ObserverTable::Row& r : t.rows) {
+      const std::string name =
+          std::string(study::kDimensions[r.dimension]) + " " + synth::formatNumber(r.value);
+      out << format("  %-10s", name.c_str());
+      for (int c = 0; c < 6; ++c)
+        out << format(" %7.2f%s", (r.cues[c] - t.neutral[c]) / model.jnd[c],
+                      c == r.dimension ? "*" : " ");
+      out << "\n";
+      const bool up = r.value > (r.dimension == 0 ? 0.5 : 0.0);
+      pairs.push_back({t.neutral, r.cues, r.dimension, up});
+      pairs.push_back({r.cues, t.neutral, r.dimension, !up});
+    }
+    out << "\n";
+  }
+  if (pairs.empty()) return;
+  // The confusion by the same Monte Carlo as study::expectedRates (its draws and seed).
+  std::array<std::array<double, 6>, 6> confusion{};
+  std::array<int, 6> count{};
+  study::ObserverNoise noise(kExpectationSeed);
+  for (const study::LabelledPair& p : pairs) {
+    for (int k = 0; k < kExpectationDraws; ++k) {
+      std::array<double, 6> e{};
+      for (double& v : e) v = noise.normal();
+      confusion[p.dimension][study::chooseWith(model, p.a, p.b, e).dimension] += 1;
+    }
+    ++count[p.dimension];
+  }
+  const study::ExpectedRates r =
+      study::expectedRates(model, pairs, kExpectationDraws, kExpectationSeed);
+  out << "Expected answers of the camera observer (sigma " << model.sigma << ", " << pairs.size()
+      << " ordered pairs against neutral, " << kExpectationDraws
+      << " draws each), % of each changed dimension's pairs\n";
+  out << format("  %-10s", "changed");
+  for (std::string_view d : study::kDimensions) out << format(" %7.*s", 3, d.data());
+  out << format(" %9s\n", "direction");
+  for (int d = 0; d < 6; ++d) {
+    if (count[d] == 0) continue;
+    out << format("  %-10.*s", 3, study::kDimensions[d].data());
+    for (int a = 0; a < 6; ++a)
+      out << format(" %6.1f%s", 100 * confusion[d][a] / (count[d] * kExpectationDraws),
+                    a == d ? "*" : " ");
+    out << format(" %8.1f%%\n", 100 * r.direction[d]);
+  }
+  out << format("  %-10s %6.1f%% right, %.1f%% of those in the right direction\n", "all",
+                100 * r.all_rate, 100 * r.all_direction);
+}
+
 void printComparisons(std::ostream& out, const std::vector<ComparisonRow>& rows, bool sweep,
                       bool csv) {
   if (rows.empty()) return;
@@ -310,6 +380,9 @@ CLI::App* CompareCommand::add(CLI::App& app) {
                            "SETTING of A for an utterance: KEY=VALUE,... (oac, spc, tmp, flt, "
                            "pwr, rep, preset=NAME[:S]); default: neutral (the agent's defaults)");
   b_opt_ = cmd->add_option("--b", b, "SETTING of B (as --a)");
+  cmd->add_flag("--observer", observer,
+                "the camera observer's cue changes (in jnds) for every dimension at both ends "
+                "against neutral, and its expected answers (use --size of the set)");
   cmd->add_flag("--signatures", signatures,
                 "the signature matrix: every dimension at both ends against neutral, the "
                 "relative change of every cue (tempo, extent, acceleration, continuity, "
@@ -346,6 +419,35 @@ int CompareCommand::run(const std::function<synth::DataDir()>& data, std::ostrea
   for (const std::string& in : inputs) json += fs::path(in).extension() == ".json" ? 1 : 0;
 
   std::vector<ComparisonRow> rows;
+  if (observer) {
+    if (json > 0 || settings_given || sweep || signatures)
+      throw synth::SynthError(
+          "compare: --observer takes utterances and compares against neutral; --a, --b, "
+          "--sweep, --signatures and animation files do not apply");
+    const synth::DataDir dir = data();
+    Synthesizer synth(dir, *this);
+    const auto cues = [&](const synth::Animation& a) {
+      return study::screenCues(handTracks(a, options.width, options.height));
+    };
+    std::vector<ObserverTable> tables;
+    for (const std::string& utt : inputs) {
+      ObserverTable t;
+      t.utterance = fs::path(utt).stem().string();
+      t.model = std::string(synth::toString(synth.model()));
+      t.neutral = cues(synth.run(utt, {}, "neutral"));
+      for (std::size_t d = 0; d < synth::Expressivity::kNames.size(); ++d) {
+        const std::string_view dim = synth::Expressivity::kNames[d];
+        for (double v : sweepValues(dim)) {
+          const std::string setting = std::string(dim) + "=" + synth::formatNumber(v);
+          t.rows.push_back({static_cast<int>(d), v,
+                            cues(synth.run(utt, parseSetting(setting, "--observer"), setting))});
+        }
+      }
+      tables.push_back(std::move(t));
+    }
+    printObserver(out, tables, csv);
+    return 0;
+  }
   if (signatures) {
     if (json > 0 || settings_given || sweep)
       throw synth::SynthError(

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <iosfwd>
@@ -57,11 +58,31 @@ struct SignatureTable {
 // As docs/formats.md "Signature matrix" describes: aligned text, or CSV.
 void printSignatures(std::ostream& out, const std::vector<SignatureTable>& tables, bool csv);
 
+// The camera observer's view (study/observer.h) of one utterance's sweep: the screen cues of
+// neutral and of each dimension end, at the --size the observer's tracks are projected to.
+struct ObserverTable {
+  std::string utterance;  // file name without extension
+  std::string model;      // synth::toString of the model
+  std::array<double, 6> neutral{};
+  struct Row {
+    int dimension = 0;  // index into study::kDimensions
+    double value = 0;
+    std::array<double, 6> cues{};
+  };
+  std::vector<Row> rows;
+};
+// Aligned text: per utterance, each end's cue change in jnds of the default camera observer
+// (|z| without noise; the own dimension's column starred); then, over every table, the
+// observer's expected confusion of the single-parameter pairs (both orders, against neutral),
+// as `study simulate --stimuli` computes it for a built set. CSV: one row per end and cue.
+void printObserver(std::ostream& out, const std::vector<ObserverTable>& tables, bool csv);
+
 struct CompareCommand {
   std::vector<std::string> inputs;  // two ANIMATION.json, or UTTERANCE.apml (several for --sweep)
   std::string a, b;                 // SETTINGs of A and B (apml input)
   bool sweep = false, csv = false;
   bool signatures = false;  // --signatures: the cue signature matrix per utterance
+  bool observer = false;    // --observer: the camera observer's view of every sweep pair
   std::string size = "640x480";
   double rest_threshold = synth::CompareOptions{}.rest_threshold;
   std::string lexicon, agent_file;

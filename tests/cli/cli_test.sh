@@ -91,6 +91,15 @@ $BIN synth "$UTT" --out "$T/g.json" && grep -q '"model":"gesturelab"' "$T/g.json
 rows=$($BIN compare "$UTT" --signatures --csv | awk -F, 'NR>1 && NF==12' | wc -l)
 [[ "$rows" == 13 ]] && ok || bad "compare --signatures --csv: $rows rows of 12 fields, expected 13"
 $BIN compare "$UTT" --signatures --model paper2005 | grep -q "model paper2005" && ok || bad "compare --signatures --model paper2005 does not name the model"
+# --observer: the camera observer's cue changes per end (12 ends x 6 cues in the CSV), with the
+# extent's own cue moving with spc's sign, and an expected-answers table whose rows sum to 100 %.
+expect_error "compare: --observer with --b" "--observer" "$T/out" compare "$UTT" --observer --b spc=1
+$BIN compare "$UTT" --observer --size 320x240 --csv >"$T/observer.csv"
+rows=$(awk -F, 'NR>1 && NF==8' "$T/observer.csv" | wc -l)
+[[ "$rows" == 72 ]] && ok || bad "compare --observer --csv: $rows rows of 8 fields, expected 72"
+awk -F, '$3=="spc" && $5=="spc" {if ($4 == 1 && $8 > 0) up=1; if ($4 == -1 && $8 < 0) down=1} END {exit !(up && down)}' "$T/observer.csv" && ok || bad "compare --observer: the extent cue does not follow spc's sign"
+$BIN compare "$UTT" --observer --size 320x240 >"$T/observer.txt"
+awk '/^Expected answers/ {on=1; next} on && $1 ~ /^(oac|spc|tmp|flt|pwr|rep)$/ {n++; s=0; for (i=2; i<=7; i++) {v=$i; sub(/\*/, "", v); s+=v} if (s < 99.5 || s > 100.5) bad_row=1} END {exit !(n == 6 && !bad_row)}' "$T/observer.txt" && ok || bad "compare --observer: the expected answers are not 6 rows summing to 100 %"
 # A failed compare prints nothing on standard output.
 $BIN compare "$UTT" --sweep --b spc=1 >"$T/stdout" 2>/dev/null; [[ $? -eq 1 && ! -s "$T/stdout" ]] && ok || bad "compare: a failed --sweep printed output or did not exit 1"
 finish cli
