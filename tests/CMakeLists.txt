@@ -128,6 +128,14 @@ add_test(NAME install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/install_test.sh
          $<TARGET_FILE:gesturelab> ${PROJECT_BINARY_DIR})
 set_tests_properties(install PROPERTIES LABELS cli TIMEOUT 180)
 
+# The cluster path on a real one-node Slurm cluster that the test starts on localhost (slurm-wlm
+# and munge from ./lab setup-slurm; skipped, saying why, only when they cannot be installed):
+# docs/formats.md's two Slurm scripts as they stand there, 4 shards, the merge and the check, then
+# the merged set against a one-machine build of the same set.
+add_test(NAME slurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_test.sh
+         $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm PROPERTIES LABELS cluster TIMEOUT 420 SKIP_RETURN_CODE 77)
+
 # An outside parser's view of the BVH export: three.js's BVHLoader (installed by ./lab setup).
 add_test(NAME bvh_three COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/outside/bvh_three_test.sh
          $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
