@@ -206,9 +206,12 @@ void Mp4Writer::Impl::openVideo() {
   c->color_primaries = AVCOL_PRI_SMPTE170M;
   c->color_trc = AVCOL_TRC_SMPTE170M;
   c->chroma_sample_location = AVCHROMA_LOC_CENTER;
-  // 0 = x264's automatic thread count (1.5 x cores frame threads + lookahead), as the ffmpeg
-  // command line does: on the 2-core machine, 3 frame threads.
-  c->thread_count = 0;
+  // x264's output depends on its number of frame threads, and its automatic count (1.5 x the
+  // CPUs the process may run on) on the machine and the CPU affinity: a shard built on a node of
+  // another size, or bound to fewer CPUs, would not be byte for byte the same clip. The count is
+  // fixed at kX264Threads, the automatic count of the 2-core machine the figures are measured
+  // on, so the bytes are the inputs' alone (docs/design.md "Rendering and GL backends").
+  c->thread_count = kX264Threads;
   check(av_opt_set(c->priv_data, "preset", options.preset.c_str(), 0), kVideoCodec,
         where() + ": x264 preset");
   check(av_opt_set(c->priv_data, "crf", std::to_string(options.crf).c_str(), 0), kVideoCodec,

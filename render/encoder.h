@@ -14,6 +14,10 @@
 
 namespace gesturelab::render {
 
+// x264's frame threads, fixed so that a clip's bytes do not depend on the machine's CPU count or
+// the process's affinity (x264's automatic count is 1.5 x the CPUs it may use: 3 on 2 cores).
+inline constexpr int kX264Threads = 3;
+
 struct EncodeOptions {
   // Pixels; even, kMinVideoSize..kMaxImageSize (render/limits.h; yuv420p halves both).
   int width = 640, height = 480;

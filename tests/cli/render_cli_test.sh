@@ -29,6 +29,16 @@ else
   bad "render failed on $UTT"
 fi
 
+# A clip's bytes are the inputs' alone: bound to one CPU (x264 would pick fewer threads by
+# itself) the encoder writes the same file.
+if command -v taskset >/dev/null && "$BIN" render "$UTT" --size 160x120 --out "$T/all_cpus.mp4" 2>"$T/stderr" &&
+  taskset -c 0 "$BIN" render "$UTT" --size 160x120 --out "$T/one_cpu.mp4" 2>>"$T/stderr"; then
+  cmp -s "$T/all_cpus.mp4" "$T/one_cpu.mp4" && ok || bad "the MP4 differs when bound to one CPU"
+else
+  bad "render for the CPU-affinity check failed: $(cat "$T/stderr")"
+fi
+rm -f "$T/all_cpus.mp4" "$T/one_cpu.mp4"
+
 # Both GL backends give the same frames (flat colours, raw RGBA).
 for gl in osmesa egl; do
   if ! "$BIN" render "$UTT" --flat --size 160x120 --gl "$gl" --raw "$T/$gl.rgba" 2>"$T/stderr"; then

@@ -210,8 +210,8 @@ single_s=$(awk -v a="$start" -v b="$EPOCHREALTIME" 'BEGIN { print b - a }')
 # hash and member list), the program version, the threshold and video settings; per clip and
 # composite its path, input_hash (the content hash of its inputs) and sha256, and a clip's still
 # and still_sha256; the pairs (with their measured differences) and ranking groups. The SHA-256s
-# are equal because both builds ran on this machine with the same CPUs (x264's thread count, which
-# the bytes depend on, follows them); the input hashes would be equal on any machine. The merged
+# are equal on any machine too: the encoder fixes x264's thread count (render::kX264Threads),
+# which the bytes depend on, whatever CPUs a task is given. The merged
 # manifest has no "shard". Then the docs' claim itself: the folders are equal byte for byte, the
 # state file aside.
 python3 - set/manifest.json single/manifest.json <<'PY' && ok ||
