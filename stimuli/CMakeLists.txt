@@ -16,6 +16,8 @@ add_library(gesturelab_stimuli
   expand.cpp
   preview.cpp
   build.cpp
+  build_plan.cpp
+  build_state.cpp
   merge.cpp
 )
 add_library(gesturelab::stimuli ALIAS gesturelab_stimuli)
