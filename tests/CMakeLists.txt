@@ -61,8 +61,10 @@ gesturelab_test_data(render_tests)
 gtest_discover_tests(render_tests PROPERTIES LABELS render ENVIRONMENT LP_NUM_THREADS=0
                      DISCOVERY_TIMEOUT 60)
 
-# Stimulus sets without rendering: the set format, expansion, hashes, shards, the manifest.
-add_executable(stimuli_tests stimuli/stimuli_test.cpp)
+# Stimulus sets without rendering, one file per unit: the set format, expansion and hashes, the
+# builder's shards, plan and dry run, the manifest, check and merge.
+add_executable(stimuli_tests stimuli/set_test.cpp stimuli/expand_test.cpp stimuli/build_test.cpp
+               stimuli/manifest_test.cpp stimuli/merge_test.cpp)
 target_link_libraries(stimuli_tests PRIVATE gesturelab::stimuli GTest::gtest_main gesturelab::options)
 gesturelab_test_data(stimuli_tests)
 gtest_discover_tests(stimuli_tests PROPERTIES LABELS stimuli DISCOVERY_TIMEOUT 60)
