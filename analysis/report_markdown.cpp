@@ -264,11 +264,9 @@ void recognitionByModel(std::string& o, const StudyData& data, const Analysis& a
   o += "\n";
 }
 
-}  // namespace
-
-std::string markdownReport(const StudyData& data, const Analysis& a) {
-  std::string o;
-  const bool simulated = !data.expectations.empty();
+// The title, the counts of participants and responses, the options and the simulation's
+// settings.
+void header(std::string& o, const StudyData& data, const Analysis& a) {
   o += "# GestureLab analysis of " + md(std::filesystem::path(data.path).filename().string()) +
        "\n\n";
   std::size_t completed = 0;
@@ -296,7 +294,9 @@ std::string markdownReport(const StudyData& data, const Analysis& a) {
     for (const auto& [k, v] : data.simulation_info) o += " " + md(k) + " = " + md(v) + ";";
     o += "\n\n";
   }
+}
 
+void exclusions(std::string& o, const Analysis& a) {
   o += "## Exclusions\n\n";
   bool any = false;
   for (const ParticipantSummary& p : a.participants) {
@@ -306,7 +306,30 @@ std::string markdownReport(const StudyData& data, const Analysis& a) {
     o += "| " + md(p.id) + " | " + md(p.exclusion) + " |\n";
   }
   o += any ? "\n" : "No participant was excluded.\n\n";
+}
 
+// One split of the recognition rates (rows of kDimensionCount + 1 per group), by `by`.
+void splitTable(std::string& o, const std::vector<SplitRow>& rows, const std::string& by) {
+  o += "### Recognition by " + by + "\n\n| " + by + " |";
+  for (std::string_view n : kDimensionNames) o += " " + std::string(n) + " |";
+  o += " all |\n| --- |";
+  for (int j = 0; j <= kDimensionCount; ++j) o += " ---: |";
+  o += "\n";
+  for (std::size_t i = 0; i < rows.size(); i += kDimensionCount + 1) {
+    o += "| " + md(rows[i].group) + " |";
+    for (int j = 0; j <= kDimensionCount; ++j) {
+      const SplitRow& r = rows[i + j];
+      o += " " + percent(r.dimension_rate) + " (" + std::to_string(r.n) + ") |";
+    }
+    o += "\n";
+  }
+  o += "\n";
+}
+
+// The single-parameter test: recognition, the paper's figures, agreement and confusion, the
+// splits, and each model's recognition.
+void singleParameterSection(std::string& o, const StudyData& data, const Analysis& a) {
+  const bool simulated = !data.expectations.empty();
   o += "## Single-parameter test: recognition\n\n";
   o += "A response is correct when it names the dimension that changed (the paper's measure); "
        "the direction rate is the share of those that also name the direction. Intervals are "
@@ -323,28 +346,16 @@ std::string markdownReport(const StudyData& data, const Analysis& a) {
          (d + 1 < kDimensionCount ? "; " : ".");
   o += "\n\n";
   agreementAndConfusion(o, a, "Agreement over the confusion matrix", "### Confusion matrix");
-  const auto splits = [&](const std::vector<SplitRow>& rows, const std::string& by) {
-    o += "### Recognition by " + by + "\n\n| " + by + " |";
-    for (std::string_view n : kDimensionNames) o += " " + std::string(n) + " |";
-    o += " all |\n| --- |";
-    for (int j = 0; j <= kDimensionCount; ++j) o += " ---: |";
-    o += "\n";
-    for (std::size_t i = 0; i < rows.size(); i += kDimensionCount + 1) {
-      o += "| " + md(rows[i].group) + " |";
-      for (int j = 0; j <= kDimensionCount; ++j) {
-        const SplitRow& r = rows[i + j];
-        o += " " + percent(r.dimension_rate) + " (" + std::to_string(r.n) + ") |";
-      }
-      o += "\n";
-    }
-    o += "\n";
-  };
-  splits(a.by_utterance, "utterance");
-  splits(a.by_direction, "direction");
+  splitTable(o, a.by_utterance, "utterance");
+  splitTable(o, a.by_direction, "direction");
   o += "The direction is the trial's correct_direction: the change from the first clip to the "
        "second.\n\n";
   if (!a.by_model.empty()) recognitionByModel(o, data, a);
+}
 
+// The combined test: how the rankings are tested and estimated, the pooled tables and each
+// model's.
+void combinedSection(std::string& o, const StudyData& data, const Analysis& a) {
   o += "## Combined test: rankings\n\n";
   const double npseudo = a.options.pl_npseudo;
   o += "Rank 1 is the most appropriate for the intent. Friedman's test (tie-corrected) and "
@@ -373,6 +384,10 @@ std::string markdownReport(const StudyData& data, const Analysis& a) {
     for (const ModelAnalysis& m : a.by_model)
       rankingSections(o, data, m.tables, modelName(m.model) + ": ", false);
   }
+}
+
+// The files written beside the report.
+void filesSection(std::string& o, const Analysis& a) {
   o += "## Files\n\nrecognition.csv, confusion.csv, agreement.csv, recognition_by_utterance.csv, "
        "recognition_by_direction.csv, participants.csv, ranking.csv, ranking_tests.csv, "
        "ranking_posthoc.csv, responses_long.csv";
@@ -381,6 +396,17 @@ std::string markdownReport(const StudyData& data, const Analysis& a) {
          "ranking_by_model.csv, ranking_tests_by_model.csv, ranking_posthoc_by_model.csv";
   if (!a.model_comparison.empty()) o += ", model_comparison.csv";
   o += " (docs/formats.md section 16), report.html.\n";
+}
+
+}  // namespace
+
+std::string markdownReport(const StudyData& data, const Analysis& a) {
+  std::string o;
+  header(o, data, a);
+  exclusions(o, a);
+  singleParameterSection(o, data, a);
+  combinedSection(o, data, a);
+  filesSection(o, a);
   return o;
 }
 
