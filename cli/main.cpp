@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <string>
 #include <tuple>
@@ -269,33 +270,7 @@ int printVersion(const CLI::Option& data_flag, const std::string& data_option) {
 // was given.
 struct VersionRequested {};
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  // llvmpipe (Mesa's software rasterizer, what OSMesa and EGL run on without a GPU) rasterizes in
-  // worker threads of its own; here every renderer already runs beside the video encoder's
-  // threads (and the stimulus builder runs several renderers), so they would only compete for
-  // the same cores: rasterize on the rendering thread itself (docs/design.md "Threads"). Set
-  // before any thread or GL context exists; a value in the environment is kept.
-  setenv("LP_NUM_THREADS", "0", 0);
-  CLI::App app{
-      "GestureLab: expressive gesture synthesis (Hartmann, Mancini & Pelachaud) and "
-      "perceptual studies"};
-  app.require_subcommand(1);
-  app.set_help_all_flag("--help-all", "help for every subcommand");
-  // Global options, accepted before or after the subcommand (they fall through to the app).
-  app.fallthrough();
-  std::string data_option;
-  const CLI::Option* data_flag = app.add_option("--data", data_option,
-                                                "data directory (lexicon/, presets.xml, agents/, "
-                                                "utterances/); default: $GESTURELAB_DATA, "
-                                                "else next to the executable")
-                                     ->type_name("DIR");
-  app.add_flag_callback(
-      "--version", [] { throw VersionRequested{}; },
-      "print the version and the data directory in use, then exit");
-
-  SynthCommand sc;
+CLI::App* addSynthCommand(CLI::App& app, SynthCommand& sc) {
   CLI::App* synth_cmd = app.add_subcommand("synth", "synthesize an APML utterance to an animation");
   synth_cmd->add_option("utterance", sc.utterance, "UTTERANCE.apml")->required();
   synth_cmd->add_option("--out,-o", sc.outputs, "output FILE.{json,bvh,bap} (repeatable)")
@@ -306,17 +281,20 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(synth::kMinSynthesisFps, synth::kMaxSynthesisFps));
   synth_cmd->add_option("--seed", sc.seed, "seed of the ADDNOISE hold noise");
   sc.expr.add(*synth_cmd);
+  return synth_cmd;
+}
 
-  SynthCommand fc;
-  bool csv = false;
+CLI::App* addFeaturesCommand(CLI::App& app, SynthCommand& fc, bool& csv) {
   CLI::App* feat_cmd =
       app.add_subcommand("features", "motion features of an animation (manipulation check)");
   feat_cmd->add_option("input", fc.utterance, "ANIMATION.json or UTTERANCE.apml")->required();
   feat_cmd->add_flag("--csv", csv, "print CSV");
   feat_cmd->add_option("--lexicon", fc.lexicon, "gesture lexicon directory (default: built-in)");
   fc.expr.add(*feat_cmd);
+  return feat_cmd;
+}
 
-  RenderCommand rc;
+CLI::App* addRenderCommand(CLI::App& app, RenderCommand& rc) {
   CLI::App* render_cmd = app.add_subcommand(
       "render", "synthesize an utterance and render it to an MP4 clip with its speech");
   render_cmd->add_option("utterance", rc.utterance, "UTTERANCE.apml")->required();
@@ -359,27 +337,121 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--lexicon", rc.lexicon, "gesture lexicon directory (default: built-in)");
   render_cmd->add_option("--seed", rc.seed, "seed of the ADDNOISE hold noise");
   rc.expr.add(*render_cmd);
+  return render_cmd;
+}
 
+using DataSource = std::function<synth::DataDir()>;
+
+// `gesturelab synth`: the output paths are checked before anything is synthesized.
+int runSynth(const SynthCommand& sc, const DataSource& data_dir) {
+  for (const std::string& o : sc.outputs) checkOutputPath(o, {".json", ".bvh", ".bap"});
+  if (!sc.wav.empty()) checkOutputPath(sc.wav, {".wav"});
+  const synth::DataDir data = data_dir();
+  const synth::Animation a =
+      runSynthesis(sc.utterance, sc.expr, sc.lexicon, data, sc.fps, sc.seed, !sc.wav.empty());
+  for (const std::string& o : sc.outputs) synth::writeAnimation(a, o);
+  if (!sc.wav.empty()) synth::writeWav(a.speech, sc.wav);
+  return 0;
+}
+
+// `gesturelab features`: of an animation file as it is, or of an utterance synthesized.
+int runFeatures(const SynthCommand& fc, bool csv, const DataSource& data_dir) {
+  const std::string ext = fs::path(fc.utterance).extension().string();
+  synth::Animation a;
+  if (ext == ".json") {
+    // An animation file is measured as it is: the options that make one do not apply.
+    if (fc.expr.given() || !fc.lexicon.empty())
+      throw synth::SynthError(synth::SourceLocation{fc.utterance, 0, 0},
+                              "features of an animation file: the expressivity options, "
+                              "--model, --agent and --lexicon apply to an utterance only");
+    a = synth::readAnimationJson(fc.utterance);
+  } else {
+    const synth::DataDir data = data_dir();
+    a = runSynthesis(fc.utterance, fc.expr, fc.lexicon, data, 25, 1, false);
+  }
+  if (csv) {
+    printFeatures({{"value", &a}}, true);
+  } else {
+    printFeatures({{fs::path(fc.utterance).filename().string(), &a}}, false);
+  }
+  return 0;
+}
+
+// Every subcommand: its options (filled in by the parse) and its CLI11 app.
+struct Commands {
+  SynthCommand sc, fc;
+  bool csv = false;
+  RenderCommand rc;
   cli::CompareCommand cc;
-  CLI::App* compare_cmd = cc.add(app);
-
   cli::AnalyzeCommand ac;
-  CLI::App* analyze_cmd = ac.add(app);
   cli::StudyCommand stc;
-  CLI::App* study_cmd = stc.add(app);
   cli::StimuliCommand stic;
-  CLI::App* stimuli_cmd = stic.add(app);
   cli::StudyServeCommand ssc;
-  ssc.add(*study_cmd);
   cli::StudyExportCommand sec;
-  sec.add(*study_cmd);
   cli::StudySimulateCommand ssim;
-  ssim.add(*study_cmd);
-
   std::string demo_out = "out/demo";
-  CLI::App* demo_cmd = app.add_subcommand("demo", "the main job on built-in data");
-  demo_cmd->add_option("--out", demo_out, "output directory")->capture_default_str();
+  CLI::App *synth_cmd = nullptr, *feat_cmd = nullptr, *render_cmd = nullptr, *compare_cmd = nullptr,
+           *analyze_cmd = nullptr, *stimuli_cmd = nullptr, *demo_cmd = nullptr;
 
+  // Adds the subcommands to `app`, in the order --help lists them.
+  void add(CLI::App& app) {
+    synth_cmd = addSynthCommand(app, sc);
+    feat_cmd = addFeaturesCommand(app, fc, csv);
+    render_cmd = addRenderCommand(app, rc);
+    compare_cmd = cc.add(app);
+    analyze_cmd = ac.add(app);
+    CLI::App* study_cmd = stc.add(app);
+    stimuli_cmd = stic.add(app);
+    ssc.add(*study_cmd);
+    sec.add(*study_cmd);
+    ssim.add(*study_cmd);
+    demo_cmd = app.add_subcommand("demo", "the main job on built-in data");
+    demo_cmd->add_option("--out", demo_out, "output directory")->capture_default_str();
+  }
+
+  // Runs the subcommand given; `data_dir` finds the data directory (when one is needed).
+  int run(const DataSource& data_dir) {
+    if (*synth_cmd) return runSynth(sc, data_dir);
+    if (*feat_cmd) return runFeatures(fc, csv, data_dir);
+    if (*compare_cmd) return cc.run(data_dir, std::cout);
+    if (*analyze_cmd) return ac.run(std::cout);
+    if (ssc.selected()) return ssc.run(std::cout);
+    if (sec.selected()) return sec.run(std::cout);
+    if (ssim.selected()) return ssim.run(data_dir, std::cout);
+    if (*stimuli_cmd) return stic.run(data_dir, std::cout);
+    if (*render_cmd) return runRender(rc, data_dir());
+    if (*demo_cmd) return demo(demo_out, data_dir());
+    return 0;
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // llvmpipe (Mesa's software rasterizer, what OSMesa and EGL run on without a GPU) rasterizes in
+  // worker threads of its own; here every renderer already runs beside the video encoder's
+  // threads (and the stimulus builder runs several renderers), so they would only compete for
+  // the same cores: rasterize on the rendering thread itself (docs/design.md "Threads"). Set
+  // before any thread or GL context exists; a value in the environment is kept.
+  setenv("LP_NUM_THREADS", "0", 0);
+  CLI::App app{
+      "GestureLab: expressive gesture synthesis (Hartmann, Mancini & Pelachaud) and "
+      "perceptual studies"};
+  app.require_subcommand(1);
+  app.set_help_all_flag("--help-all", "help for every subcommand");
+  // Global options, accepted before or after the subcommand (they fall through to the app).
+  app.fallthrough();
+  std::string data_option;
+  const CLI::Option* data_flag = app.add_option("--data", data_option,
+                                                "data directory (lexicon/, presets.xml, agents/, "
+                                                "utterances/); default: $GESTURELAB_DATA, "
+                                                "else next to the executable")
+                                     ->type_name("DIR");
+  app.add_flag_callback(
+      "--version", [] { throw VersionRequested{}; },
+      "print the version and the data directory in use, then exit");
+  Commands commands;
+  commands.add(app);
   for (CLI::App* sub : app.get_subcommands({}))
     sub->footer(
         "Global options, before or after the subcommand: --data DIR (see gesturelab --help).");
@@ -391,48 +463,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
-    if (*synth_cmd) {
-      for (const std::string& o : sc.outputs) checkOutputPath(o, {".json", ".bvh", ".bap"});
-      if (!sc.wav.empty()) checkOutputPath(sc.wav, {".wav"});
-      const synth::DataDir data = findData(*data_flag, data_option).dir;
-      const synth::Animation a =
-          runSynthesis(sc.utterance, sc.expr, sc.lexicon, data, sc.fps, sc.seed, !sc.wav.empty());
-      for (const std::string& o : sc.outputs) synth::writeAnimation(a, o);
-      if (!sc.wav.empty()) synth::writeWav(a.speech, sc.wav);
-      return 0;
-    }
-    if (*feat_cmd) {
-      const std::string ext = fs::path(fc.utterance).extension().string();
-      synth::Animation a;
-      if (ext == ".json") {
-        // An animation file is measured as it is: the options that make one do not apply.
-        if (fc.expr.given() || !fc.lexicon.empty())
-          throw synth::SynthError(synth::SourceLocation{fc.utterance, 0, 0},
-                                  "features of an animation file: the expressivity options, "
-                                  "--model, --agent and --lexicon apply to an utterance only");
-        a = synth::readAnimationJson(fc.utterance);
-      } else {
-        const synth::DataDir data = findData(*data_flag, data_option).dir;
-        a = runSynthesis(fc.utterance, fc.expr, fc.lexicon, data, 25, 1, false);
-      }
-      if (csv) {
-        printFeatures({{"value", &a}}, true);
-      } else {
-        printFeatures({{fs::path(fc.utterance).filename().string(), &a}}, false);
-      }
-      return 0;
-    }
-    if (*compare_cmd)
-      return cc.run([&] { return findData(*data_flag, data_option).dir; }, std::cout);
-    if (*analyze_cmd) return ac.run(std::cout);
-    if (ssc.selected()) return ssc.run(std::cout);
-    if (sec.selected()) return sec.run(std::cout);
-    if (ssim.selected())
-      return ssim.run([&] { return findData(*data_flag, data_option).dir; }, std::cout);
-    if (*stimuli_cmd)
-      return stic.run([&] { return findData(*data_flag, data_option).dir; }, std::cout);
-    if (*render_cmd) return runRender(rc, findData(*data_flag, data_option).dir);
-    if (*demo_cmd) return demo(demo_out, findData(*data_flag, data_option).dir);
+    return commands.run([&] { return findData(*data_flag, data_option).dir; });
   } catch (const synth::SynthError& e) {
     std::fprintf(stderr, "gesturelab: error: %s\n", e.what());
     return 1;
@@ -446,5 +477,4 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "gesturelab: error: %s\n", e.what());
     return 1;
   }
-  return 0;
 }
