@@ -58,6 +58,7 @@ add_library(gesturelab_render
   gl_context_egl.cpp
   mesh.cpp
   renderer.cpp
+  renderer_frame.cpp
   image.cpp
   encoder.cpp
   yuv.cpp
