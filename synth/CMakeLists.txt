@@ -15,6 +15,7 @@ add_library(gesturelab_synth
   apml.cpp
   speech.cpp
   gesture_lang.cpp
+  gesture_lang_tokens.cpp
   lexicon.cpp
   sectors.cpp
   tcb.cpp
