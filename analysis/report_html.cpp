@@ -26,43 +26,58 @@ constexpr std::array<const char*, kRoleCount> kRoleColours = {"#8c8c8c", "#d3540
 
 std::string num(double v) { return fixed(v, 1); }
 
+// An SVG chart, written with base/html.h's builder (attribute values and text escaped).
 class Svg {
  public:
   Svg(const std::string& name, const std::string& title, double w, double h) {
-    o_ = "<svg class=\"chart\" data-chart=\"" + name +
-         "\" xmlns=\"http://www.w3.org/2000/svg\" "
-         "viewBox=\"0 0 " +
-         num(w) + " " + num(h) + "\" width=\"" + num(w) + "\" height=\"" + num(h) +
-         "\" role=\"img\" aria-label=\"" + base::htmlEscape(title) + "\"><title>" +
-         base::htmlEscape(title) + "</title>";
+    o_.open("svg", {{"class", "chart"},
+                    {"data-chart", name},
+                    {"xmlns", "http://www.w3.org/2000/svg"},
+                    {"viewBox", "0 0 " + num(w) + " " + num(h)},
+                    {"width", num(w)},
+                    {"height", num(h)},
+                    {"role", "img"},
+                    {"aria-label", title}});
+    o_.element("title", title);
   }
   void rect(double x, double y, double w, double h, const std::string& fill,
             const std::string& tip = "") {
-    o_ += "<rect x=\"" + num(x) + "\" y=\"" + num(y) + "\" width=\"" + num(std::max(w, 0.0)) +
-          "\" height=\"" + num(std::max(h, 0.0)) + "\" fill=\"" + fill + "\">";
-    if (!tip.empty()) o_ += "<title>" + base::htmlEscape(tip) + "</title>";
-    o_ += "</rect>";
+    o_.open("rect", {{"x", num(x)},
+                     {"y", num(y)},
+                     {"width", num(std::max(w, 0.0))},
+                     {"height", num(std::max(h, 0.0))},
+                     {"fill", fill}});
+    if (!tip.empty()) o_.element("title", tip);
+    o_.close("rect");
   }
   void line(double x1, double y1, double x2, double y2, const std::string& stroke, double width = 1,
             const std::string& dash = "") {
-    o_ += "<line x1=\"" + num(x1) + "\" y1=\"" + num(y1) + "\" x2=\"" + num(x2) + "\" y2=\"" +
-          num(y2) + "\" stroke=\"" + stroke + "\" stroke-width=\"" + num(width) + "\"" +
-          (dash.empty() ? "" : " stroke-dasharray=\"" + dash + "\"") + "/>";
+    base::HtmlAttributes a = {{"x1", num(x1)}, {"y1", num(y1)},    {"x2", num(x2)},
+                              {"y2", num(y2)}, {"stroke", stroke}, {"stroke-width", num(width)}};
+    if (!dash.empty()) a.push_back({"stroke-dasharray", dash});
+    o_.empty("line", a);
   }
+  // Text at (x, y); `extra` are further attributes (font-size, fill, a transform).
   void text(double x, double y, const std::string& s, const std::string& anchor = "middle",
-            const std::string& extra = "") {
-    o_ += "<text x=\"" + num(x) + "\" y=\"" + num(y) + "\" text-anchor=\"" + anchor + "\"" + extra +
-          ">" + base::htmlEscape(s) + "</text>";
+            const base::HtmlAttributes& extra = {}) {
+    base::HtmlAttributes a = {{"x", num(x)}, {"y", num(y)}, {"text-anchor", anchor}};
+    a.insert(a.end(), extra.begin(), extra.end());
+    o_.element("text", s, a);
   }
   void diamond(double x, double y, double r, const std::string& fill, const std::string& tip) {
-    o_ += "<path d=\"M" + num(x) + " " + num(y - r) + "L" + num(x + r) + " " + num(y) + "L" +
-          num(x) + " " + num(y + r) + "L" + num(x - r) + " " + num(y) + "Z\" fill=\"" + fill +
-          "\"><title>" + base::htmlEscape(tip) + "</title></path>";
+    o_.open("path", {{"d", "M" + num(x) + " " + num(y - r) + "L" + num(x + r) + " " + num(y) + "L" +
+                               num(x) + " " + num(y + r) + "L" + num(x - r) + " " + num(y) + "Z"},
+                     {"fill", fill}});
+    o_.element("title", tip).close("path");
   }
   void circle(double x, double y, double r, const std::string& stroke, const std::string& tip) {
-    o_ += "<circle cx=\"" + num(x) + "\" cy=\"" + num(y) + "\" r=\"" + num(r) +
-          "\" fill=\"white\" stroke=\"" + stroke + "\" stroke-width=\"2\"><title>" +
-          base::htmlEscape(tip) + "</title></circle>";
+    o_.open("circle", {{"cx", num(x)},
+                       {"cy", num(y)},
+                       {"r", num(r)},
+                       {"fill", "white"},
+                       {"stroke", stroke},
+                       {"stroke-width", "2"}});
+    o_.element("title", tip).close("circle");
   }
   // A vertical error bar from y1 to y2 at x.
   void whisker(double x, double y1, double y2) {
@@ -70,10 +85,10 @@ class Svg {
     line(x - 5, y1, x + 5, y1, "#222", 1.5);
     line(x - 5, y2, x + 5, y2, "#222", 1.5);
   }
-  std::string done() { return o_ + "</svg>"; }
+  std::string done() { return o_.close("svg").take(); }
 
  private:
-  std::string o_;
+  base::HtmlBuilder o_;
 };
 
 const Expectation* expectationFor(const StudyData& data, const std::string& dimension) {
@@ -106,7 +121,7 @@ std::string recognitionChart(const StudyData& data, const Analysis& a) {
              r.dimension + ": " + percent(r.dimension_rate) + " of " + std::to_string(r.n));
       s.whisker(cx, y(r.wilson.low), y(r.wilson.high));
     } else {
-      s.text(cx, y0 - 8, "no data", "middle", " font-size=\"11\" fill=\"#888\"");
+      s.text(cx, y0 - 8, "no data", "middle", {{"font-size", "11"}, {"fill", "#888"}});
     }
     if (const double paper = paperRate(r.dimension); !std::isnan(paper))
       s.diamond(cx + bw / 2 + 9, y(paper), 6, "#111", "paper §6: " + percent(paper));
@@ -116,19 +131,19 @@ std::string recognitionChart(const StudyData& data, const Analysis& a) {
   }
   s.line(x0, y(kDimensionChance), x1, y(kDimensionChance), kChanceColour, 1.5, "6 4");
   s.text(x1, y(kDimensionChance) - 5, "chance 1/6", "end",
-         " font-size=\"11\" fill=\"" + std::string(kChanceColour) + "\"");
+         {{"font-size", "11"}, {"fill", kChanceColour}});
   s.line(x0, y0, x1, y0, "#333");
   // Legend.
   double lx = x0;
   s.rect(lx, 8, 12, 12, kBarColour);
-  s.text(lx + 16, 18, "this study (95% Wilson)", "start", " font-size=\"12\"");
+  s.text(lx + 16, 18, "this study (95% Wilson)", "start", {{"font-size", "12"}});
   lx += 190;
   s.diamond(lx + 6, 14, 6, "#111", "paper");
-  s.text(lx + 16, 18, "paper §6", "start", " font-size=\"12\"");
+  s.text(lx + 16, 18, "paper §6", "start", {{"font-size", "12"}});
   if (!data.expectations.empty()) {
     lx += 100;
     s.circle(lx + 6, 14, 5, "#2e8b57", "expected");
-    s.text(lx + 16, 18, "simulated observer's expectation", "start", " font-size=\"12\"");
+    s.text(lx + 16, 18, "simulated observer's expectation", "start", {{"font-size", "12"}});
   }
   return s.done();
 }
@@ -164,7 +179,7 @@ std::string recognitionModelsChart(const Analysis& a) {
       const double cx = left + bw * (static_cast<double>(m) + 0.5);
       const std::string name = modelName(a.by_model[m].model);
       if (std::isnan(r.dimension_rate)) {
-        s.text(cx, y0 - 8, "–", "middle", " font-size=\"11\" fill=\"#888\"");
+        s.text(cx, y0 - 8, "–", "middle", {{"font-size", "11"}, {"fill", "#888"}});
         continue;
       }
       s.rect(cx - bw * 0.45, y(r.dimension_rate), bw * 0.9, y0 - y(r.dimension_rate),
@@ -180,16 +195,16 @@ std::string recognitionModelsChart(const Analysis& a) {
   }
   s.line(x0, y(kDimensionChance), x1, y(kDimensionChance), kChanceColour, 1.5, "6 4");
   s.text(x1, y(kDimensionChance) - 5, "chance 1/6", "end",
-         " font-size=\"11\" fill=\"" + std::string(kChanceColour) + "\"");
+         {{"font-size", "11"}, {"fill", kChanceColour}});
   s.line(x0, y0, x1, y0, "#333");
   double lx = x0;
   for (const ModelAnalysis& m : a.by_model) {
     s.rect(lx, 8, 12, 12, modelColour(m.model));
-    s.text(lx + 16, 18, modelName(m.model), "start", " font-size=\"12\"");
+    s.text(lx + 16, 18, modelName(m.model), "start", {{"font-size", "12"}});
     lx += 130;
   }
   s.diamond(lx + 6, 14, 6, "#111", "paper");
-  s.text(lx + 16, 18, "paper §6", "start", " font-size=\"12\"");
+  s.text(lx + 16, 18, "paper §6", "start", {{"font-size", "12"}});
   return s.done();
 }
 
@@ -199,7 +214,7 @@ std::string confusionChart(const Analysis& a) {
   const double w = left + cell * kDimensionCount + 20, h = top + cell * kDimensionCount + 40;
   Svg s("confusion", "Confusion matrix: row percentages (true dimension by answer)", w, h);
   const std::vector<double> pct = rowPercentages(a.confusion);
-  s.text(left + cell * kDimensionCount / 2, 14, "answered", "middle", " font-size=\"12\"");
+  s.text(left + cell * kDimensionCount / 2, 14, "answered", "middle", {{"font-size", "12"}});
   for (int j = 0; j < kDimensionCount; ++j)
     s.text(left + cell * (j + 0.5), top - 8, std::string(kDimensionNames[j]));
   for (int t = 0; t < kDimensionCount; ++t) {
@@ -219,17 +234,20 @@ std::string confusionChart(const Analysis& a) {
       s.rect(left + cell * j, top + cell * t, cell - 2, cell - 2, std::isnan(p) ? "#f4f4f4" : fill,
              tip);
       const std::string colour = f > 0.5 ? "white" : "#222";
-      s.text(left + cell * (j + 0.5) - 1, top + cell * (t + 0.5) - 2,
-             std::to_string(a.confusion.count(t, j)), "middle",
-             " font-size=\"13\" fill=\"" + colour + "\"" + (t == j ? " font-weight=\"bold\"" : ""));
+      s.text(
+          left + cell * (j + 0.5) - 1, top + cell * (t + 0.5) - 2,
+          std::to_string(a.confusion.count(t, j)), "middle",
+          t == j
+              ? base::HtmlAttributes{{"font-size", "13"}, {"fill", colour}, {"font-weight", "bold"}}
+              : base::HtmlAttributes{{"font-size", "13"}, {"fill", colour}});
       s.text(left + cell * (j + 0.5) - 1, top + cell * (t + 0.5) + 14,
              std::isnan(p) ? "–" : fixed(p, 0) + "%", "middle",
-             " font-size=\"10\" fill=\"" + colour + "\"");
+             {{"font-size", "10"}, {"fill", colour}});
     }
   }
   s.text(12, top + cell * kDimensionCount / 2, "true", "middle",
-         " font-size=\"12\" transform=\"rotate(-90 12 " + num(top + cell * kDimensionCount / 2) +
-             ")\"");
+         {{"font-size", "12"},
+          {"transform", "rotate(-90 12 " + num(top + cell * kDimensionCount / 2) + ")"}});
   return s.done();
 }
 
@@ -248,7 +266,7 @@ std::string roleChart(const std::string& name, const std::string& title, const A
     s.text(x0 - 6, y(v) + 4, fixed(v, top > 1 ? 1 : 2), "end");
   }
   s.text(14, (y0 + y1) / 2, axis, "middle",
-         " font-size=\"12\" transform=\"rotate(-90 14 " + num((y0 + y1) / 2) + ")\"");
+         {{"font-size", "12"}, {"transform", "rotate(-90 14 " + num((y0 + y1) / 2) + ")"}});
   const double group = (x1 - x0) / kIntentCount;
   const double bw = group / (kRoleCount + 1.5);
   for (const RankingRow& r : a.ranking) {
@@ -270,7 +288,7 @@ std::string roleChart(const std::string& name, const std::string& title, const A
   for (int role = 0; role < kRoleCount; ++role) {
     const double lx = x0 + role * 120;
     s.rect(lx, 8, 12, 12, kRoleColours[role]);
-    s.text(lx + 16, 18, std::string(kRoleNames[role]), "start", " font-size=\"12\"");
+    s.text(lx + 16, 18, std::string(kRoleNames[role]), "start", {{"font-size", "12"}});
   }
   return s.done();
 }
@@ -295,7 +313,7 @@ svg.chart { display: block; margin: 1em 0; font-size: 12px; max-width: 100%; hei
 
 // A Markdown table (from report.md) as HTML: the report's tables are written once.
 std::string tablesFromMarkdown(const std::string& markdown) {
-  std::string out;
+  base::HtmlBuilder out;
   std::size_t pos = 0;
   bool in_table = false, header = false;
   bool in_para = false;
@@ -306,7 +324,7 @@ std::string tablesFromMarkdown(const std::string& markdown) {
     pos = end + 1;
     if (line.starts_with("|")) {
       if (in_para) {
-        out += "</p>\n";
+        out.close("p").raw("\n");
         in_para = false;
       }
       // Cells split on '|' not preceded by a backslash.
@@ -326,49 +344,55 @@ std::string tablesFromMarkdown(const std::string& markdown) {
         return b == std::string::npos ? std::string() : c.substr(b, e - b + 1);
       };
       if (!in_table) {
-        out += "<table>\n";
+        out.open("table").raw("\n");
         in_table = true;
         header = true;
       }
       if (!cells.empty() && trim(cells[0]).starts_with("---")) continue;
-      out += "<tr>";
+      out.open("tr");
       for (const std::string& c : cells) {
         std::string t = trim(c);
         bool bold = t.starts_with("**") && t.ends_with("**") && t.size() > 4;
         if (bold) t = t.substr(2, t.size() - 4);
-        const std::string tag = header ? "th" : "td";
-        out += "<" + tag + ">" +
-               (bold ? "<b>" + base::htmlEscape(t) + "</b>" : base::htmlEscape(t)) + "</" + tag +
-               ">";
+        const char* tag = header ? "th" : "td";
+        out.open(tag);
+        if (bold)
+          out.element("b", t);
+        else
+          out.text(t);
+        out.close(tag);
       }
-      out += "</tr>\n";
+      out.close("tr").raw("\n");
       header = false;
       continue;
     }
     if (in_table) {
-      out += "</table>\n";
+      out.close("table").raw("\n");
       in_table = false;
     }
     if (line.empty()) {
       if (in_para) {
-        out += "</p>\n";
+        out.close("p").raw("\n");
         in_para = false;
       }
     } else if (line.starts_with("### ")) {
-      out += "<h3>" + base::htmlEscape(line.substr(4)) + "</h3>\n";
+      out.element("h3", line.substr(4)).raw("\n");
     } else if (line.starts_with("## ")) {
-      out += "<h2>" + base::htmlEscape(line.substr(3)) + "</h2>\n";
+      out.element("h2", line.substr(3)).raw("\n");
     } else if (line.starts_with("# ")) {
-      out += "<h1>" + base::htmlEscape(line.substr(2)) + "</h1>\n";
+      out.element("h1", line.substr(2)).raw("\n");
     } else {
-      out += in_para ? " " : "<p>";
+      if (in_para)
+        out.raw(" ");
+      else
+        out.open("p");
       in_para = true;
-      out += base::htmlEscape(line);
+      out.text(line);
     }
   }
-  if (in_table) out += "</table>\n";
-  if (in_para) out += "</p>\n";
-  return out;
+  if (in_table) out.close("table").raw("\n");
+  if (in_para) out.close("p").raw("\n");
+  return out.take();
 }
 
 }  // namespace
