@@ -10,13 +10,16 @@ target_link_libraries(gesturelab_study PRIVATE SQLite::SQLite3 nlohmann_json::nl
 
 # gesturelab::study_runner — the study runner: the stimulus set's manifest as the runner reads
 # it, the study definition (XML), the randomisation, the runner's database tables, the CSV export,
-# the HTTP server (cpp-httplib) and the simulated participants through its API (http_client.h,
-# simulate_http.h).
+# the HTTP server (cpp-httplib: server.cpp's route table over its rooms, participants,
+# commit_queue, media, api_bodies, admin_page, access, http_reply, run_until_signal) and the
+# simulated participants through its API (http_client.h, simulate_http.h).
 find_package(OpenSSL REQUIRED)
 find_package(Threads REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 add_library(gesturelab_study_runner definition.cpp export.cpp manifest.cpp randomise.cpp
-            runner_db.cpp server.cpp http_client.cpp simulate_http.cpp)
+            runner_db.cpp server.cpp participants.cpp commit_queue.cpp media.cpp api_bodies.cpp
+            admin_page.cpp access.cpp http_reply.cpp run_until_signal.cpp http_client.cpp
+            simulate_http.cpp)
 add_library(gesturelab::study_runner ALIAS gesturelab_study_runner)
 target_include_directories(gesturelab_study_runner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gesturelab_study_runner PUBLIC gesturelab::study
