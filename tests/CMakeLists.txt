@@ -182,13 +182,13 @@ set_tests_properties(standalone PROPERTIES LABELS repo)
 # The study runner: the randomisation's invariants over many seeds, and the HTTP API on an
 # ephemeral loopback port over a temporary database (refusals, Range, admin, restart, kill -9),
 # study definitions, the SQLite wrapper study/sqlite.h, and the server's rooms on their own (the
-# participants' recovery, the group commit, media and Range, the rate limit and tokens, the admin
-# pages).
+# participants' recovery, the group commit, media and Range, the rate limit and tokens, the API's
+# bodies, the admin pages).
 add_executable(study_tests study/randomise_test.cpp study/server_test.cpp
                study/definition_test.cpp study/server_start_test.cpp study/sqlite_test.cpp
                study/store_schema_test.cpp study/participants_test.cpp
                study/commit_queue_test.cpp study/media_test.cpp study/access_test.cpp
-               study/admin_page_test.cpp)
+               study/admin_page_test.cpp study/api_bodies_test.cpp)
 target_link_libraries(study_tests PRIVATE gesturelab::study_runner gesturelab::study
                       SQLite::SQLite3 nlohmann_json::nlohmann_json PkgConfig::HTTPLIB
                       Threads::Threads GTest::gtest_main gesturelab::options)
