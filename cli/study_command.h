@@ -11,10 +11,12 @@
 
 namespace gesturelab::cli {
 
-// Prints what was written (participants, trials, responses, the file) and the observer's
-// expected recognition table.
+// Prints the study simulated (the definition's name, the set, the lists), what was written
+// (participants, trials, responses, the file) and the observer's expected recognition table over
+// the design's dimensions.
 void printSimulation(const study::SimulationSummary& summary, const std::string& db,
-                     const study::Observer& observer, std::ostream& out);
+                     const study::SimulatedStudy& study, const study::Observer& observer,
+                     std::ostream& out);
 
 struct StudyCommand {
   // Adds `study` (its subcommands add themselves to it).

@@ -326,16 +326,17 @@ study::ApiSimulationResult simulateWithCamera(const ApiSimulationRun& run,
 CLI::App* StudySimulateCommand::add(CLI::App& study) {
   simulate_ = study.add_subcommand(
       "simulate",
-      "simulated participants: through the HTTP API with the camera observer (--stimuli), or a "
-      "database of the paper's design answered by the paper observer");
+      "simulated participants: through the HTTP API with the camera observer (--stimuli), or "
+      "the paper observer writing the database of a study definition over a set directly");
   simulate_
       ->add_option("--stimuli", stimuli_dir,
-                   "a built stimulus set: simulate through the study runner's API")
+                   "a built stimulus set (camera: simulated through the study runner's API; "
+                   "paper: the set of the study, unless the definition names it)")
       ->type_name("DIR");
   simulate_
       ->add_option("--db", db,
-                   "with --stimuli: the database of an in-process server (created or resumed); "
-                   "without: the new database (refuses an existing file)")
+                   "camera: the database of an in-process server (created or resumed); paper: the "
+                   "new database (refuses an existing file)")
       ->type_name("FILE");
   simulate_
       ->add_option("--url", url, "with --stimuli: a running server of that set (http://HOST:PORT)")
@@ -346,8 +347,14 @@ CLI::App* StudySimulateCommand::add(CLI::App& study) {
                        "; default " + std::to_string(kDefaultApiParticipants) + " with --stimuli)")
       ->check(CLI::Range(1, study::kMaxSimulatedParticipants));
   simulate_->add_option("--seed", seed, "seed of the simulation")->capture_default_str();
+  simulate_
+      ->add_option("--study", study_file,
+                   "paper: the study definition (XML; docs/formats.md section 17); default: the "
+                   "default study of --stimuli")
+      ->type_name("FILE");
   simulate_->add_option("--observer", observer,
-                        "camera (with --stimuli, the default) or paper (without)");
+                        "camera (through the API; the default with --stimuli alone) or paper "
+                        "(writes --db directly; the default with --study or without --stimuli)");
   simulate_->add_option("--sigma", sigma, "camera: the perceptual noise in jnds (0: noise-free)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 100.0));
@@ -366,26 +373,35 @@ CLI::App* StudySimulateCommand::add(CLI::App& study) {
 
 int StudySimulateCommand::run(const std::function<synth::DataDir()>& data,
                               std::ostream& out) const {
-  if (stimuli_dir.empty()) {  // the paper observer, straight into a database
+  if (!observer.empty() && observer != "camera" && observer != "paper")
+    throw study::StudyError("--observer",
+                            "unknown observer '" + observer + "' (known: camera, paper)");
+  // The paper observer when asked for, and by default for a definition or without a set.
+  if (observer == "paper" || (observer.empty() && (stimuli_dir.empty() || !study_file.empty()))) {
     if (!url.empty())
-      throw study::StudyError("--url", "needs --stimuli (the set whose clips the server shows)");
-    if (db.empty()) throw study::StudyError("--db", "required (or --stimuli DIR with --url)");
-    if (participants == 0) throw study::StudyError("--participants", "required without --stimuli");
-    if (observer == "camera")
-      throw study::StudyError("--observer", "the camera observer needs --stimuli DIR");
+      throw study::StudyError("--url",
+                              "the paper observer writes a database itself (--db FILE); a running "
+                              "server is simulated with --observer camera");
+    if (db.empty()) throw study::StudyError("--db", "required: the database to write");
+    if (participants == 0)
+      throw study::StudyError("--participants", "required with the paper observer");
     study::SimulationOptions so;
     so.participants = participants;
     so.seed = seed;
-    so.observer = observer.empty() ? "paper" : observer;
+    so.observer = "paper";
+    // The server's study: the definition (or the default study) over the set, with its errors.
+    const study::SimulatedStudy study = study::loadSimulatedStudy(study_file, stimuli_dir);
     const study::Observer& o = study::observerNamed(so.observer);
-    printSimulation(study::simulate(db, so), db, o, out);
+    printSimulation(study::simulate(db, study, so), db, study, o, out);
     return 0;
   }
-  if (!observer.empty() && observer != "camera")
-    throw study::StudyError("--observer",
-                            "with --stimuli the observer is 'camera' (the paper "
-                            "observer writes a database directly: leave out "
-                            "--stimuli)");
+  if (stimuli_dir.empty())
+    throw study::StudyError("--observer", "the camera observer needs --stimuli DIR");
+  if (!study_file.empty())
+    throw study::StudyError("--study",
+                            "the camera observer simulates the default study of --stimuli, or a "
+                            "running server's (--url); a definition's database is written by "
+                            "--observer paper");
   if (db.empty() == url.empty())
     throw study::StudyError("--db",
                             "give exactly one of --db FILE (an in-process server) and "

@@ -4,9 +4,11 @@
 //       with --db an in-process `study serve` on an ephemeral loopback port over FILE, with --url
 //       a running server of the same set. Prints the recognition the observer's noise model
 //       expects on the set, then what it answered.
-//   --db FILE --participants N [--seed S] [--observer paper]
-//       the paper observer, which writes a complete database directly (study/simulate.h).
-// docs/study-runner.md, "Simulated participants through the API".
+//   [--study FILE] [--stimuli DIR] --db FILE --participants N [--seed S] [--observer paper]
+//       the paper observer, which writes a complete database of the definition (or the default
+//       study) over the set directly: each participant's trials are the server's
+//       (study/simulate.h). The paper observer is the default with --study or without --stimuli.
+// docs/study-runner.md, "Simulated participants through the API" and "... without the server".
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -75,9 +77,10 @@ study::ApiSimulationResult simulateWithCamera(const ApiSimulationRun& run,
 
 struct StudySimulateCommand {
   std::string stimuli_dir, db, url;
+  std::string study_file;  // paper: the study definition; "": the default study of the set
   int participants = 0;
   std::uint64_t seed = 1;
-  std::string observer;  // "": camera with --stimuli, paper without
+  std::string observer;  // "": camera with --stimuli alone, else paper
   double sigma = study::cameraObserverModel().sigma;
   double attention_lapse = study::cameraObserverModel().attention_lapse;
   bool calibrate = false;

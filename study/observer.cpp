@@ -6,7 +6,7 @@
 #include <numeric>
 
 #include "study/error.h"
-#include "study/simulate.h"
+#include "study/paper_observer.h"
 
 namespace gesturelab::study {
 namespace {

@@ -5,9 +5,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <numeric>
+#include <optional>
+#include <string_view>
+#include <vector>
 
 #include "study/error.h"
+#include "study/runner_db.h"
+#include "study/server.h"
 
 namespace gesturelab::study {
 namespace {
@@ -15,9 +19,9 @@ namespace {
 // xoshiro256** (Blackman & Vigna 2018), seeded through splitmix64: the draws are explicit so
 // that a seed gives the same study with every standard library (std::*_distribution is
 // implementation-defined).
-class Rng {
+class Draws {
  public:
-  explicit Rng(std::uint64_t seed) {
+  explicit Draws(std::uint64_t seed) {
     for (std::uint64_t& s : s_) s = splitmix(seed);
   }
   std::uint64_t next() {
@@ -83,51 +87,26 @@ class Rng {
   std::uint64_t s_[4];
 };
 
-// The observer's model (docs/design.md, "Simulated participants: the paper observer").
-// Diagonal: §6's published rates (Spatial Extent 72.6%, Temporal Extent 73.8%, Fluidity 33.9%,
-// Power 32.3%, Repetition 28.0%); Overall Activation is "not well recognized" and not given, so
-// it is the value that makes the mean of the six equal the published overall 41.3% (equal
-// numbers of trials per dimension): 6 × 0.413 − (0.726 + 0.738 + 0.339 + 0.323 + 0.280) = 0.072.
-// Off the diagonal (not published; chosen): Fluidity's and Power's errors spread so that the
-// correct answer "still had the highest number of responses"; Repetition is "frequently
-// interpreted as Power", here more often (0.34) than correctly (0.28); Overall Activation, the
-// quantity of movement, is mostly taken for Spatial Extent and Repetition.
-Observer makePaperObserver() {
-  Observer o;
-  o.name = "paper";
-  //            answered:  oac    spc    tmp    flt    pwr    rep
-  o.confusion = {{{0.072, 0.300, 0.180, 0.120, 0.140, 0.188},    // oac
-                  {0.070, 0.726, 0.050, 0.050, 0.060, 0.044},    // spc
-                  {0.040, 0.040, 0.738, 0.070, 0.070, 0.042},    // tmp
-                  {0.080, 0.100, 0.170, 0.339, 0.200, 0.111},    // flt
-                  {0.080, 0.120, 0.200, 0.170, 0.323, 0.107},    // pwr
-                  {0.090, 0.080, 0.110, 0.100, 0.340, 0.280}}};  // rep
-  // Not published: the paper reports attribution only. Larger for the dimensions recognised
-  // best, a little above chance for Overall Activation.
-  o.direction_accuracy = {0.60, 0.90, 0.90, 0.75, 0.75, 0.80};
-  // Rankings (§6: the coherent abrupt and vigorous performances preferred over neutral and
-  // inconsistent, sluggish ambiguous). Roles: neutral, strong, slight, inconsistent.
-  o.worths = {{{0.15, 0.45, 0.30, 0.10},    // abrupt
-               {0.18, 0.40, 0.30, 0.12},    // vigorous
-               {0.25, 0.27, 0.26, 0.22}}};  // sluggish
-  o.attention_pass = 0.97;
-  o.incomplete = 0.05;
-  return o;
-}
+constexpr int kUnknown = -1;
 
-constexpr int kUnknownDimension = -1;
-
-// Clip durations are not known without a stimulus set: the manifest's example length.
-constexpr double kAssumedClipSeconds = 10.0;
-// Response time (ms) past watching every clip once: log-normal, median and log-sd below.
+// Response time (ms) past watching every clip of the trial once (their durations in the set):
+// log-normal, median and log-sd below.
 constexpr double kForcedChoiceMedianExtraMs = 4000, kRankingMedianExtraMs = 9000;
 constexpr double kResponseTimeLogSd = 0.5;
 // Replays: each further play happens with this probability, up to the maximum.
 constexpr double kReplayChance = 0.25;
 constexpr int kMaxReplays = 4;
-// The first participant registers at this time; each next one kParticipantSpacingS later.
+// The first participant registers at this time; each next one kParticipantSpacingS later. They
+// read the consent and instructions for kInstructionsMs; the next trial loads kTrialLoadMs after
+// an answer.
 constexpr std::int64_t kStudyStartEpochS = 1767258000;  // 2026-01-01T09:00:00Z
 constexpr std::int64_t kParticipantSpacingS = 900;
+constexpr std::int64_t kInstructionsMs = 60000, kTrialLoadMs = 1500;
+// The observer's draws are seeded with the participant's seed xor this ("answers"): xoshiro's
+// state from SplitMix64 of the seed itself would be the first draws of planTrials' own stream.
+constexpr std::uint64_t kAnswerStream = 0x616e7377657273ULL;
+// What the simulated sessions send as STUDY_ID (PROLIFIC_PID is participants.external_id).
+constexpr const char* kSimulatedStudyId = "simulate";
 
 std::string timestamp(std::int64_t epoch_ms) {
   const time_t s = static_cast<time_t>(epoch_ms / 1000);
@@ -141,137 +120,63 @@ std::string timestamp(std::int64_t epoch_ms) {
 }
 
 std::string str(std::string_view v) { return std::string(v); }
-std::string opposite(std::string_view direction) {
+std::string opposite(const std::string& direction) {
   return direction == "increase" ? "decrease" : "increase";
 }
 
-// One planned trial of a participant, with what the observer needs to answer it.
-struct Planned {
-  TrialRow row;
-  int dimension = kUnknownDimension;  // the true dimension (forced choice, practice, attention)
-  int intent = -1;                    // ranking
-  std::vector<int> roles;             // ranking: the role of each clip shown, in order
-};
-
-// A forced-choice pair: neutral and the modified clip, in the given order; the correct direction
-// is the change from the first clip to the second.
-Planned pairTrial(const std::string& kind, std::string_view utterance, int dim,
-                  std::string_view direction, bool neutral_first) {
-  Planned p;
-  p.row.kind = kind;
-  p.dimension = dim;
-  const std::string neutral = str(utterance) + "-neutral";
-  const std::string modified = str(utterance) + "-" + str(kDimensions[dim]) + "-" + str(direction);
-  p.row.stimulus_ids =
-      neutral_first ? std::vector{neutral, modified} : std::vector{modified, neutral};
-  p.row.correct_dimension = str(kDimensions[dim]);
-  p.row.correct_direction = neutral_first ? str(direction) : opposite(direction);
-  return p;
+template <std::size_t N>
+int indexOf(const std::array<std::string_view, N>& names, const std::optional<std::string>& v) {
+  if (!v) return kUnknown;
+  for (std::size_t i = 0; i < N; ++i)
+    if (names[i] == *v) return static_cast<int>(i);
+  return kUnknown;
 }
 
-// The forced-choice block in an order with no two consecutive trials of one dimension: a
-// shuffle, then each clash repaired by swapping in the next later trial of another dimension;
-// reshuffled (rarely) when the tail cannot be repaired.
-void orderBlock(std::vector<Planned>& block, Rng& rng) {
-  for (;;) {
-    rng.shuffle(block);
-    bool ok = true;
-    for (std::size_t i = 1; i < block.size() && ok; ++i) {
-      if (block[i].dimension != block[i - 1].dimension) continue;
-      std::size_t j = i + 1;
-      while (j < block.size() && block[j].dimension == block[i - 1].dimension) ++j;
-      if (j == block.size()) {
-        ok = false;
-      } else {
-        std::swap(block[i], block[j]);
-      }
-    }
-    if (ok) return;
-  }
-}
-
-std::vector<Planned> planParticipant(Rng& rng) {
-  std::vector<Planned> plan;
-  // Practice: a Spatial Extent increase on the first utterance, neutral first.
-  plan.push_back(pairTrial("practice", kSimulatedUtterances[0], 1, "increase", true));
-  std::vector<Planned> block;
-  for (int d = 0; d < 6; ++d) {
-    // Counterbalancing within the participant: half of each dimension's pairs neutral first.
-    std::vector<bool> neutral_first;
-    for (std::size_t k = 0; k < 2 * kSimulatedUtterances.size(); ++k)
-      neutral_first.push_back(k % 2 == 0);
-    rng.shuffle(neutral_first);
-    std::size_t k = 0;
-    for (std::string_view u : kSimulatedUtterances)
-      for (std::string_view dir : {"increase", "decrease"})
-        block.push_back(pairTrial("forced_choice", u, d, dir, neutral_first[k++]));
-  }
-  orderBlock(block, rng);
-  // Attention checks ("for this pair, choose faster" / "choose smaller movements"), at 1/3 and
-  // 2/3 of the block.
-  const std::size_t n = block.size();
-  block.insert(block.begin() + static_cast<std::ptrdiff_t>(2 * n / 3),
-               pairTrial("attention", kSimulatedUtterances[1], 1, "decrease", true));
-  block.insert(block.begin() + static_cast<std::ptrdiff_t>(n / 3),
-               pairTrial("attention", kSimulatedUtterances[0], 2, "increase", true));
-  plan.insert(plan.end(), block.begin(), block.end());
-  // Ranking block: the intents in random order, each on a random utterance, clips shuffled.
-  std::vector<int> intents = {0, 1, 2};
-  rng.shuffle(intents);
-  for (int i : intents) {
-    Planned p;
-    p.row.kind = "ranking";
-    p.intent = i;
-    p.row.intent = str(kIntents[i]);
-    const std::string_view u = kSimulatedUtterances[rng.below(kSimulatedUtterances.size())];
-    p.roles = {0, 1, 2, 3};
-    rng.shuffle(p.roles);
-    for (int r : p.roles)
-      p.row.stimulus_ids.push_back(r == 0 ? str(u) + "-neutral"
-                                          : str(u) + "-" + str(kIntents[i]) + "-" + str(kRoles[r]));
-    plan.push_back(std::move(p));
-  }
-  for (std::size_t i = 0; i < plan.size(); ++i) plan[i].row.idx = static_cast<std::int64_t>(i);
-  return plan;
-}
-
-std::int64_t responseTimeMs(Rng& rng, int clips, double median_extra_ms) {
+std::int64_t responseTimeMs(Draws& rng, double clips_ms, double median_extra_ms) {
   const double extra = median_extra_ms * std::exp(kResponseTimeLogSd * rng.normal());
-  return static_cast<std::int64_t>(std::llround(clips * kAssumedClipSeconds * 1000 + extra));
+  return static_cast<std::int64_t>(std::llround(clips_ms + extra));
 }
 
-std::int64_t plays(Rng& rng, int clips) {
-  std::int64_t n = clips;
+std::int64_t plays(Draws& rng, std::size_t clips) {
+  auto n = static_cast<std::int64_t>(clips);
   for (int i = 0; i < kMaxReplays && rng.chance(kReplayChance); ++i) ++n;
   return n;
 }
 
-ResponseRow answer(const Planned& p, const Observer& o, Rng& rng) {
+// The observer's answer to trial `idx` of the plan (docs/design.md, "Simulated participants").
+ResponseRow answer(const PlannedTrial& p, std::int64_t idx, const StimulusSet& set,
+                   const Observer& o, Draws& rng) {
   ResponseRow r;
-  r.trial_idx = p.row.idx;
-  if (p.row.kind == "ranking") {
-    // Plackett-Luce: the first place drawn with probability worth / (sum of the worths left),
-    // then the next among the rest (Luce 1959; Plackett 1975).
-    std::vector<int> left = {0, 1, 2, 3};
+  r.trial_idx = idx;
+  double clips_ms = 0;
+  for (const std::string& id : p.stimulus_ids) clips_ms += 1000 * set.entry(id).duration;
+  if (p.kind == "ranking") {
+    // Plackett-Luce over the roles shown: the first place drawn with probability worth / (sum
+    // of the worths left), then the next among the rest (Luce 1959; Plackett 1975).
+    const int intent = indexOf(kIntents, p.intent);
+    std::vector<int> left;
+    for (const std::string& id : p.stimulus_ids)
+      left.push_back(indexOf(kRoles, set.entry(id).role));
+    std::sort(left.begin(), left.end());
     std::vector<std::string> ranking;
     while (!left.empty()) {
       std::vector<double> w;
-      for (int role : left) w.push_back(o.worths[p.intent][role]);
+      for (int role : left) w.push_back(o.worths[intent][role]);
       const std::size_t k = rng.categorical(w);
       ranking.push_back(str(kRoles[left[k]]));
       left.erase(left.begin() + static_cast<std::ptrdiff_t>(k));
     }
     r.ranking = ranking;
-    r.rt_ms = responseTimeMs(rng, 4, kRankingMedianExtraMs);
-    r.plays = plays(rng, 4);
+    r.rt_ms = responseTimeMs(rng, clips_ms, kRankingMedianExtraMs);
+    r.plays = plays(rng, p.stimulus_ids.size());
     return r;
   }
-  const int t = p.dimension;
-  if (p.row.kind == "attention") {
+  const int t = indexOf(kDimensions, p.correct_dimension);
+  if (p.kind == "attention") {
     const bool pass = rng.chance(o.attention_pass);
     if (pass) {
-      r.dimension = p.row.correct_dimension;
-      r.direction = p.row.correct_direction;
+      r.dimension = p.correct_dimension;
+      r.direction = p.correct_direction;
     } else {  // any other dimension, either direction
       int a = static_cast<int>(rng.below(5));
       if (a >= t) ++a;
@@ -279,147 +184,215 @@ ResponseRow answer(const Planned& p, const Observer& o, Rng& rng) {
       r.direction = rng.chance(0.5) ? "increase" : "decrease";
     }
     r.attention_passed = pass;
-  } else {
+  } else {  // forced choice and practice
     const int a = static_cast<int>(rng.categorical(o.confusion[t]));
     r.dimension = str(kDimensions[a]);
     const bool right = a == t ? rng.chance(o.direction_accuracy[t]) : rng.chance(0.5);
-    r.direction = right ? *p.row.correct_direction : opposite(*p.row.correct_direction);
+    r.direction = right ? *p.correct_direction : opposite(*p.correct_direction);
   }
-  r.rt_ms = responseTimeMs(rng, 2, kForcedChoiceMedianExtraMs);
-  r.plays = plays(rng, 2);
+  r.rt_ms = responseTimeMs(rng, clips_ms, kForcedChoiceMedianExtraMs);
+  r.plays = plays(rng, p.stimulus_ids.size());
   return r;
 }
 
-void addStimuli(Store& store) {
-  for (std::string_view u : kSimulatedUtterances) {
-    store.addStimulus({str(u) + "-neutral", "clip", str(u), "neutral", {}, {}, {}, {}, {}});
-    for (std::string_view d : kDimensions)
-      for (std::string_view dir : {"increase", "decrease"})
-        store.addStimulus({str(u) + "-" + str(d) + "-" + str(dir),
-                           "clip",
-                           str(u),
-                           "modified",
-                           str(d),
-                           str(dir),
-                           {},
-                           {},
-                           {}});
-    for (std::string_view i : kIntents)
-      for (std::size_t r = 1; r < kRoles.size(); ++r)
-        store.addStimulus({str(u) + "-" + str(i) + "-" + str(kRoles[r]),
-                           "clip",
-                           str(u),
-                           str(kRoles[r]),
-                           {},
-                           {},
-                           str(i),
-                           {},
-                           {}});
+// A session as the server's slot count sees it over time (docs/study-runner.md, "Slot hold"):
+// it holds its list's slot once completed, and while unfinished until the hold time has passed
+// since its last activity (its start or an answer); a session ended by attention checks holds
+// none.
+struct Session {
+  int list = 0;
+  std::int64_t start_ms = 0;
+  std::vector<std::int64_t> answers_ms;      // in order
+  std::optional<std::int64_t> completed_ms;  // the last answer's time
+  std::optional<std::int64_t> ended_ms;      // the failing answer's time
+};
+
+// The server's held slots per list at `now`, over the sessions started so far. Sessions whose
+// part is settled for every later time (completed, ended, or idle past the hold) leave `active`:
+// completed ones count in `settled` for good.
+class SlotCount {
+ public:
+  SlotCount(int lists, double hold_minutes)
+      : settled_(static_cast<std::size_t>(lists), 0),
+        hold_ms_(static_cast<std::int64_t>(hold_minutes * 60000.0)) {}
+
+  std::vector<int> held(std::int64_t now) {
+    std::vector<int> held = settled_;
+    std::vector<Session> still;
+    for (Session& s : active_) {
+      if (s.completed_ms && *s.completed_ms <= now) {
+        ++settled_[static_cast<std::size_t>(s.list)];
+        ++held[static_cast<std::size_t>(s.list)];
+        continue;
+      }
+      if (s.ended_ms && *s.ended_ms <= now) continue;
+      const auto it = std::upper_bound(s.answers_ms.begin(), s.answers_ms.end(), now);
+      const std::int64_t last = it == s.answers_ms.begin() ? s.start_ms : *(it - 1);
+      if (now - last < hold_ms_) {
+        ++held[static_cast<std::size_t>(s.list)];
+      } else if (it == s.answers_ms.end() && !s.completed_ms && !s.ended_ms) {
+        continue;  // abandoned, idle past the hold: never again
+      }
+      still.push_back(std::move(s));
+    }
+    active_ = std::move(still);
+    return held;
   }
+  void add(Session s) { active_.push_back(std::move(s)); }
+
+ private:
+  std::vector<int> settled_;
+  std::int64_t hold_ms_;
+  std::vector<Session> active_;
+};
+
+// Every entry of the set, as the server lists them.
+StimulusRow stimulusRow(const SetEntry& e) {
+  StimulusRow r;
+  r.id = e.id;
+  r.kind = e.composite ? "composite" : "clip";
+  r.utterance = e.utterance;
+  r.role = e.role;
+  r.dimension = e.dimension;
+  r.direction = e.direction;
+  r.intent = e.intent;
+  r.members = e.members;
+  r.model = e.model;
+  return r;
 }
 
 }  // namespace
 
-const Observer& paperObserver() {
-  static const Observer o = makePaperObserver();
-  return o;
-}
-
-const Observer& observerNamed(const std::string& name) {
-  if (name == "paper") return paperObserver();
-  throw StudyError("--observer", "unknown observer '" + name + "' (known: paper)");
-}
-
-std::vector<ExpectationRow> expectedRecognition(const Observer& o) {
-  std::vector<ExpectationRow> rows;
-  double sum_rate = 0, sum_both = 0;
-  for (int d = 0; d < 6; ++d) {
-    const double rate = o.confusion[d][d];
-    rows.push_back({str(kDimensions[d]), rate, o.direction_accuracy[d]});
-    sum_rate += rate;
-    sum_both += rate * o.direction_accuracy[d];
+SimulatedStudy loadSimulatedStudy(const std::string& study_file, const std::string& stimuli_dir) {
+  SimulatedStudy s;
+  if (study_file.empty()) {
+    if (stimuli_dir.empty())
+      throw StudyError("--stimuli", "required without a study definition (--study)");
+    s.definition = defaultDefinition(1, "", kDefaultRedirectUrl);
+  } else {
+    s.definition = readDefinition(study_file);
+    if (!s.definition.stimuli_dir.empty() && !stimuli_dir.empty())
+      throw StudyError("--stimuli", "the study definition " + study_file +
+                                        " names its set (<stimuli dir>); leave --stimuli out or "
+                                        "remove <stimuli> from the definition");
+    if (s.definition.stimuli_dir.empty() && stimuli_dir.empty())
+      throw StudyError("--stimuli", "the study definition " + study_file +
+                                        " names no set (<stimuli dir>): give --stimuli");
   }
-  rows.push_back({"all", sum_rate / 6, sum_both / sum_rate});
-  return rows;
+  s.set =
+      loadStimulusSet(s.definition.stimuli_dir.empty() ? stimuli_dir : s.definition.stimuli_dir);
+  s.design = designFromDefinition(s.set, s.definition);
+  return s;
 }
 
-std::vector<RankingExpectationRow> expectedRanking(const Observer& o) {
-  std::vector<RankingExpectationRow> rows;
-  for (int i = 0; i < 3; ++i) {
-    const auto& w = o.worths[i];
-    std::array<double, 4> mean_rank{}, first{};
-    // Every order of the four roles with its Plackett-Luce probability.
-    std::array<int, 4> order = {0, 1, 2, 3};
-    do {
-      double prob = 1, left = w[0] + w[1] + w[2] + w[3];
-      for (int k = 0; k < 4; ++k) {
-        prob *= w[order[k]] / left;
-        left -= w[order[k]];
-      }
-      for (int k = 0; k < 4; ++k) mean_rank[order[k]] += prob * (k + 1);
-      first[order[0]] += prob;
-    } while (std::next_permutation(order.begin(), order.end()));
-    for (int r = 0; r < 4; ++r)
-      rows.push_back({str(kIntents[i]), str(kRoles[r]), w[r], mean_rank[r], first[r]});
+std::array<int, 6> pairsPerDimension(const StudyDesign& design) {
+  std::array<int, 6> n{};
+  for (const ChoicePair& p : design.pairs) {
+    const int d = indexOf(kDimensions, p.dimension);
+    if (d != kUnknown) ++n[static_cast<std::size_t>(d)];
   }
-  return rows;
+  return n;
 }
 
-SimulationSummary simulate(const std::string& db_path, const SimulationOptions& options) {
+SimulationSummary simulate(const std::string& db_path, const SimulatedStudy& study,
+                           const SimulationOptions& options) {
   if (options.participants < 1 || options.participants > kMaxSimulatedParticipants)
     throw StudyError("--participants", std::to_string(options.participants) + " is outside 1.." +
                                            std::to_string(kMaxSimulatedParticipants));
   const Observer& observer = observerNamed(options.observer);
+  const StudyDesign& design = study.design;
+  const StudyDefinition& def = study.definition;
+  std::array<bool, 3> intents{};
+  for (const RankingGroup& g : design.rankings) {
+    const int i = indexOf(kIntents, g.intent);
+    if (i != kUnknown) intents[static_cast<std::size_t>(i)] = true;
+  }
   SimulationSummary summary;
+  std::vector<SessionRow> sessions;
+  std::vector<SessionEndRow> ends;
   createComplete(db_path, [&](Store& store) {
     // One transaction: the file is not visible under its name until it is complete anyway.
     store.transaction([&] {
       store.setSimulationInfo("observer", observer.name);
       store.setSimulationInfo("seed", std::to_string(options.seed));
       store.setSimulationInfo("participants", std::to_string(options.participants));
-      store.setSimulationInfo("stimuli", "none: clip ids of the paper's design, no files");
-      for (const ExpectationRow& e : expectedRecognition(observer)) store.addExpectation(e);
-      for (const RankingExpectationRow& e : expectedRanking(observer))
+      store.setSimulationInfo("study", def.name);
+      store.setSimulationInfo("stimuli", study.set.dir);
+      for (const ExpectationRow& e : expectedRecognition(observer, pairsPerDimension(design)))
+        store.addExpectation(e);
+      for (const RankingExpectationRow& e : expectedRanking(observer, intents))
         store.addRankingExpectation(e);
-      addStimuli(store);
+      for (const SetEntry& e : study.set.entries) store.addStimulus(stimulusRow(e));
+      SlotCount slots(design.lists, def.slot_hold_minutes);
       std::uint64_t seeds = options.seed;
       for (int i = 0; i < options.participants; ++i) {
-        const std::uint64_t seed = Rng::splitmix(seeds) >> 1;  // fits SQLite's signed INTEGER
-        Rng rng(seed);
+        const std::uint64_t seed = Draws::splitmix(seeds) >> 1;  // fits SQLite's signed INTEGER
+        Draws rng(seed ^ kAnswerStream);
         char id[32];
         std::snprintf(id, sizeof id, "sim-%05d", i + 1);
         const std::int64_t start_ms = (kStudyStartEpochS + i * kParticipantSpacingS) * 1000;
         char external[24];
         std::snprintf(external, sizeof external, "%016llx",
                       static_cast<unsigned long long>(rng.next()));
-        ParticipantRow participant{
-            id, std::string(external), static_cast<std::int64_t>(seed), timestamp(start_ms), {}};
-        std::vector<Planned> plan = planParticipant(rng);
+        // The server's list and sequence for a participant arriving now with this seed.
+        const int list = leastFilledList(slots.held(start_ms));
+        const std::vector<PlannedTrial> plan = planTrials(design, list, seed);
+        store.addParticipant({id, std::string(external), static_cast<std::int64_t>(seed),
+                              timestamp(start_ms), std::nullopt});
+        for (std::size_t k = 0; k < plan.size(); ++k)
+          store.addTrial({id, static_cast<std::int64_t>(k), plan[k].kind, plan[k].stimulus_ids,
+                          plan[k].correct_dimension, plan[k].correct_direction, plan[k].intent});
+        sessions.push_back({sha256Hex(std::string("simulated session ") + id), id, list,
+                            std::string(external), std::string(kSimulatedStudyId), std::nullopt,
+                            timestamp(start_ms)});
         // An incomplete participant answers the first `answered` trials only (at least one).
         std::size_t answered = plan.size();
-        if (rng.chance(observer.incomplete)) answered = 1 + rng.below(plan.size() - 1);
-        store.addParticipant(participant);
-        for (Planned& p : plan) {
-          p.row.participant_id = id;
-          store.addTrial(p.row);
-        }
-        std::int64_t now_ms = start_ms + 60000;  // consent and instructions
-        for (std::size_t k = 0; k < answered; ++k) {
-          ResponseRow r = answer(plan[k], observer, rng);
+        if (rng.chance(observer.incomplete) && plan.size() > 1)
+          answered = 1 + rng.below(plan.size() - 1);
+        Session session;
+        session.list = list;
+        session.start_ms = start_ms;
+        std::int64_t now_ms = start_ms + kInstructionsMs;
+        int failed = 0;
+        std::size_t k = 0;
+        for (; k < answered; ++k) {
+          ResponseRow r = answer(plan[k], static_cast<std::int64_t>(k), study.set, observer, rng);
           r.participant_id = id;
           now_ms += *r.rt_ms;
           r.answered_at = timestamp(now_ms);
           store.addResponse(r);
-          now_ms += 1500;  // the next trial loads
+          session.answers_ms.push_back(now_ms);
+          // The server ends the session when the failed checks reach the definition's limit.
+          if (r.attention_passed == false && design.attention_checks > 0 &&
+              ++failed >= def.max_attention_failures) {
+            session.ended_ms = now_ms;
+            ends.push_back({id, "attention_failed", r.answered_at});
+            ++k;
+            break;
+          }
+          now_ms += kTrialLoadMs;
         }
-        if (answered == plan.size()) {
-          store.setCompleted(id, timestamp(now_ms + 30000));
+        if (!session.ended_ms && k == plan.size()) {
+          session.completed_ms = session.answers_ms.back();
+          store.setCompleted(id, timestamp(*session.completed_ms));
           ++summary.completed;
         }
+        summary.attention_ended += session.ended_ms ? 1 : 0;
+        slots.add(std::move(session));
         ++summary.participants;
         summary.trials += static_cast<std::int64_t>(plan.size());
-        summary.responses += static_cast<std::int64_t>(answered);
+        summary.responses += static_cast<std::int64_t>(k);
       }
+    });
+    // The runner's tables, as `study serve` writes them (a second connection, as the server's).
+    RunnerDb rdb = RunnerDb::open(store.path());
+    rdb.transaction([&] {
+      const std::string canonical = def.canonicalJson();
+      rdb.setInfo("definition_sha256", sha256Hex(canonical));
+      rdb.setInfo("definition_name", def.name);
+      rdb.setInfo("definition", canonical);
+      for (const SessionRow& s : sessions) rdb.addSession(s);
+      for (const SessionEndRow& e : ends) rdb.addSessionEnd(e);
     });
   });
   return summary;

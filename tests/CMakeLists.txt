@@ -92,8 +92,8 @@ add_executable(analysis_report_tests
   analysis/model_test.cpp
 )
 target_link_libraries(analysis_report_tests PRIVATE gesturelab::analysis gesturelab::study
-                      gesturelab::base SQLite::SQLite3 OpenSSL::Crypto GTest::gtest_main
-                      gesturelab::options)
+                      gesturelab::study_runner gesturelab::base SQLite::SQLite3 OpenSSL::Crypto
+                      nlohmann_json::nlohmann_json GTest::gtest_main gesturelab::options)
 target_include_directories(analysis_report_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gesturelab_test_data(analysis_report_tests)
 gtest_discover_tests(analysis_report_tests PROPERTIES LABELS analysis DISCOVERY_TIMEOUT 60)

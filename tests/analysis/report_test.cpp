@@ -16,6 +16,7 @@
 #include "analysis/tables.h"
 #include "base/file_io.h"
 #include "study/simulate.h"
+#include "study/study_set.h"
 #include "study_fixture.h"
 #include "temp_dir.h"
 
@@ -25,15 +26,20 @@ namespace {
 namespace fs = std::filesystem;
 using testing::TempDir;
 
-// A simulated study, made once for the suite.
+// A simulated study of the shipped paper.xml definition over a set of the paper's design, made
+// once for the suite.
 const std::string& simulatedDb() {
   static const TempDir dir("gesturelab_report_db");  // removed at exit
   static const std::string db = [] {
+    testing::writeSet(dir.file("set"), testing::paperDesignSpec());
     const std::string path = dir.file("study.sqlite");
     study::SimulationOptions so;
     so.participants = 30;
     so.seed = 11;
-    study::simulate(path, so);
+    study::simulate(
+        path,
+        study::loadSimulatedStudy(testing::sourcePath("study/studies/paper.xml"), dir.file("set")),
+        so);
     return path;
   }();
   return db;

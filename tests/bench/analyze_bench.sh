@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# Whole-command benchmark of `gesturelab analyze` on 100,000 responses: a simulated study of
-# 3,450 participants (30 trials each: practice, 24 forced choice, 2 attention checks, 3
-# rankings; 5% stop early: 100,970 responses), analysed without the bootstrap (target < 2 s)
+# Whole-command benchmark of `gesturelab analyze` on 100,000 responses: a simulated study of the
+# shipped paper.xml over a set of the paper's design (placeholder files, tests/cli/
+# placeholder_set.sh), 4,070 participants (25 trials each: 2 practice, 12 forced choice, 2
+# attention checks, 9 rankings; 5% stop early, a few end at two failed checks: about 100,000
+# responses), analysed without the bootstrap (target < 2 s)
 # and with the default 1,000 participant resamples (target < 10 s). Prints the median of RUNS
 # runs (default 5) of each, wall time of the whole command (report files fsynced included).
 #   analyze_bench.sh GESTURELAB [RUNS]
@@ -10,7 +12,11 @@ BIN="${1:?usage: analyze_bench.sh GESTURELAB [RUNS]}"
 RUNS="${2:-5}"
 T="$(mktemp -d)"
 trap 'rm -rf "$T"' EXIT
-"$BIN" study simulate --db "$T/study.sqlite" --participants 3450 --seed 1 >/dev/null
+HERE="$(cd "$(dirname "$0")" && pwd)"
+source "$HERE/../cli/placeholder_set.sh"
+placeholder_set "$T/set"
+"$BIN" study simulate --study "$HERE/../../study/studies/paper.xml" --stimuli "$T/set" \
+  --observer paper --db "$T/study.sqlite" --participants 4070 --seed 1 >/dev/null
 responses=$(sqlite3 "$T/study.sqlite" "SELECT count(*) FROM responses")
 median() { sort -g | awk '{v[NR] = $1} END {print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2}'; }
 # run LABEL TARGET ARGS...: the medians of RUNS runs' wall time and CPU time (user + system),

@@ -1,14 +1,23 @@
 #!/usr/bin/env bash
-# `gesturelab study simulate` and `gesturelab analyze` through the executable: the files they
-# write, what they print, refusals and errors (exit 1, a message naming the file, nothing
-# written), an input database that never changes (SHA-256), and deterministic reports.
+# `gesturelab study simulate` (the paper observer) and `gesturelab analyze` through the
+# executable: the files they write, what they print, refusals and errors (exit 1, a message naming
+# the file, nothing written), an input database that never changes (SHA-256), and deterministic
+# reports. The simulations are of study definitions over sets of placeholder files
+# (placeholder_set.sh): each participant's trials are the set's, as the server deals them.
 set -u
 BIN="$1"
 ROOT="$2"
 T="$(mktemp -d)"
-trap 'rm -rf "$T"' EXIT
+server=""
+trap '[[ -n "$server" ]] && kill "$server" 2>/dev/null; rm -rf "$T"' EXIT
 # shellcheck source=common.sh
 source "$(dirname "$0")/common.sh"
+# shellcheck source=placeholder_set.sh
+source "$(dirname "$0")/placeholder_set.sh"
+source "$ROOT/tests/served_url.sh"
+rows() { sqlite3 -readonly "$1" "$2"; }
+placeholder_set "$T/paper"
+PAPER_STUDY="$ROOT/study/studies/paper.xml"
 
 for sub in analyze study "study simulate"; do
   # shellcheck disable=SC2086
@@ -16,19 +25,110 @@ for sub in analyze study "study simulate"; do
 done
 
 DB="$T/study.sqlite"
-if $BIN study simulate --db "$DB" --participants 20 --seed 3 >"$T/sim.out"; then
-  grep -q "^wrote $DB: 20 participants" "$T/sim.out" && ok || bad "simulate: no summary line"
+# The shipped paper.xml over a set of the paper's design: 3 lists of 12 pairs, 2 per dimension.
+# Seed 5 has one participant who stops early (the exclusions below need one).
+if $BIN study simulate --study "$PAPER_STUDY" --stimuli "$T/paper" --observer paper --db "$DB" \
+  --participants 20 --seed 5 >"$T/sim.out"; then
+  grep -q "^study 'paper' over .*/paper: 36 forced-choice pairs in 3 list(s), 9 ranking groups" \
+    "$T/sim.out" && ok || bad "simulate: no study line: $(head -1 "$T/sim.out")"
+  grep -q "^wrote $DB: 20 participants (19 completed, 0 ended by attention checks), 500 trials" \
+    "$T/sim.out" && ok || bad "simulate: no summary line: $(sed -n 2p "$T/sim.out")"
   grep -q "^  all  *41.3%" "$T/sim.out" && ok || bad "simulate: the expected table has no 'all 41.3%' row"
 else
   bad "study simulate failed"
 fi
 hash=$(sha256sum "$DB" | cut -d' ' -f1)
 expect_error "simulate over an existing file" "study.sqlite: exists already" "$T/none" \
-  study simulate --db "$DB" --participants 5
+  study simulate --stimuli "$T/paper" --observer paper --db "$DB" --participants 5
 [[ $(sha256sum "$DB" | cut -d' ' -f1) == "$hash" ]] && ok || bad "simulate changed an existing database"
-expect_error "simulate: no participants" "participants" "$T/zero.sqlite" study simulate --db "$T/zero.sqlite" --participants 0
+expect_error "simulate: no participants" "participants" "$T/zero.sqlite" \
+  study simulate --stimuli "$T/paper" --observer paper --db "$T/zero.sqlite" --participants 0
 expect_error "simulate: unknown observer" "--observer: unknown observer 'oracle'" "$T/o.sqlite" \
-  study simulate --db "$T/o.sqlite" --participants 2 --observer oracle
+  study simulate --stimuli "$T/paper" --db "$T/o.sqlite" --participants 2 --observer oracle
+expect_error "simulate: no set" "--stimuli: required without a study definition" "$T/o.sqlite" \
+  study simulate --db "$T/o.sqlite" --participants 2
+expect_error "simulate: the definition names no set" "--stimuli: the study definition .*paper.xml names no set" \
+  "$T/o.sqlite" study simulate --study "$PAPER_STUDY" --db "$T/o.sqlite" --participants 2
+
+# --- a small set and definition: the set's pairs, the definition's counts ----------------------
+PSET_UTTERANCES="u1 u2" PSET_DIMENSIONS="spc tmp pwr" PSET_INTENTS="abrupt sluggish" \
+  placeholder_set "$T/small"
+cat >"$T/small.xml" <<XML
+<study name="small">
+  <stimuli dir="$T/small"/>
+  <practice trials="1"/>
+  <forced-choice lists="2"><attention-checks count="1"/></forced-choice>
+  <ranking/>
+</study>
+XML
+SMALL="$T/small.sqlite"
+# The definition names its set: the paper observer is the default without --stimuli.
+$BIN study simulate --study "$T/small.xml" --db "$SMALL" --participants 12 --seed 8 >"$T/small.out" &&
+  ok || bad "simulate the small study: $(cat "$T/small.out")"
+# Every clip of the set shown, none outside it (the manifest's ids against the trials').
+grep -o '"id":"[^"]*"' "$T/small/manifest.json" | cut -d'"' -f4 | sort >"$T/set_ids"
+rows "$SMALL" "SELECT DISTINCT j.value FROM trials, json_each(trials.stimulus_ids) j ORDER BY 1" >"$T/shown_ids"
+[[ -s "$T/set_ids" ]] && diff "$T/set_ids" "$T/shown_ids" >/dev/null && ok ||
+  bad "the trials do not show exactly the set's clips: $(diff "$T/set_ids" "$T/shown_ids" | head -5)"
+# Each forced-choice pair is one of the set's: the utterance's neutral clip and a modified clip
+# of the trial's dimension.
+[[ "$(rows "$SMALL" "SELECT count(*) FROM trials t JOIN stimuli a ON a.id = json_extract(t.stimulus_ids, '\$[0]')
+  JOIN stimuli b ON b.id = json_extract(t.stimulus_ids, '\$[1]') WHERE t.kind = 'forced_choice'
+  AND NOT (a.utterance = b.utterance AND ((a.role = 'neutral' AND b.role = 'modified' AND b.dimension = t.correct_dimension)
+        OR (b.role = 'neutral' AND a.role = 'modified' AND a.dimension = t.correct_dimension)))")" == 0 ]] &&
+  ok || bad "a forced-choice trial is not a pair of the set"
+# Per participant what the definition asks for: 1 practice, 12 pairs / 2 lists, 1 check, the 4
+# ranking groups.
+[[ "$(rows "$SMALL" "SELECT DISTINCT group_concat(kind || '=' || n, ' ') FROM (SELECT participant_id, kind, count(*) n
+  FROM trials GROUP BY participant_id, kind ORDER BY participant_id, kind) GROUP BY participant_id")" == \
+   "attention=1 forced_choice=6 practice=1 ranking=4" ]] && ok || bad "trials per participant: $(rows "$SMALL" \
+   "SELECT participant_id, kind, count(*) FROM trials GROUP BY 1, 2" | head -8)"
+[[ "$(rows "$SMALL" "SELECT count(DISTINCT list) FROM sessions")" == 2 ]] && ok ||
+  bad "the participants are not dealt into both lists"
+# analyze: the recognition table's answered rows are the set's dimensions, the splits its
+# utterances.
+if $BIN analyze --db "$SMALL" --out "$T/small_report" --bootstrap 0 >"$T/small_a.out"; then
+  [[ "$(awk -F, 'NR > 1 && $2 > 0 {print $1}' "$T/small_report/recognition.csv" | tr '\n' ' ')" == "spc tmp pwr all " ]] &&
+    ok || bad "recognition rows with responses: $(awk -F, 'NR > 1 {print $1, $2}' "$T/small_report/recognition.csv" | tr '\n' ' ')"
+  [[ "$(awk -F, 'NR > 1 {print $1}' "$T/small_report/recognition_by_utterance.csv" | sort -u | tr '\n' ' ')" == "u1 u2 " ]] &&
+    ok || bad "utterance split: $(cut -d, -f1 "$T/small_report/recognition_by_utterance.csv" | sort -u | tr '\n' ' ')"
+else
+  bad "analyze the small study: $(cat "$T/small_a.out")"
+fi
+# The server resumes the simulated database as its own: the same definition, the set's clips, the
+# participants and their lists.
+"$BIN" study serve --study "$T/small.xml" --db "$SMALL" --port 0 --quiet >"$T/serve.out" 2>&1 &
+server=$!
+url=$(served_url "$T/serve.out")
+kill -INT "$server" 2>/dev/null
+wait "$server"
+server=""
+[[ -n "$url" ]] && grep -q "^database: $SMALL (12 participants)" "$T/serve.out" && ok ||
+  bad "study serve does not resume the simulated database: $(cat "$T/serve.out")"
+
+# --- a definition the set cannot satisfy: the server's error, nothing written -------------------
+sed 's|<forced-choice lists="2">|<forced-choice trials="5">|' "$T/small.xml" >"$T/bad.xml"
+"$BIN" study serve --study "$T/bad.xml" --db "$T/bad_serve.sqlite" --port 0 >/dev/null 2>"$T/serve.err" &&
+  bad "study serve accepted 5 trials of 12 pairs"
+expect_error "simulate a definition the set cannot satisfy" "bad.xml:[0-9]+: " "$T/bad.sqlite" \
+  study simulate --study "$T/bad.xml" --db "$T/bad.sqlite" --participants 2
+[[ -s "$T/serve.err" ]] && diff "$T/serve.err" "$T/stderr" >/dev/null && ok ||
+  bad "not the server's error: '$(cat "$T/stderr")' against '$(cat "$T/serve.err")'"
+[[ ! -e "$T/bad_serve.sqlite" ]] && ok || bad "study serve wrote a database"
+
+# --- both expressivity models (the paper-models set's ids and models), paper-test1.xml ----------
+PSET_INTENTS="" placeholder_set "$T/models" paper2005 gesturelab
+MODELS="$T/models.sqlite"
+$BIN study simulate --study "$ROOT/study/studies/paper-test1.xml" --stimuli "$T/models" --observer paper \
+  --db "$MODELS" --participants 12 --seed 2 >"$T/models.out" && ok || bad "simulate two models: $(cat "$T/models.out")"
+[[ "$(rows "$MODELS" "SELECT count(*) FROM stimuli WHERE model IS NULL OR id NOT LIKE model || '-%'")" == 0 &&
+   "$(rows "$MODELS" "SELECT count(DISTINCT model) FROM stimuli")" == 2 ]] && ok ||
+  bad "the stimuli rows do not carry their models: $(rows "$MODELS" "SELECT id, model FROM stimuli LIMIT 3")"
+[[ "$(rows "$MODELS" "SELECT count(*) FROM trials t WHERE (SELECT count(DISTINCT s.model) FROM json_each(t.stimulus_ids) j
+  JOIN stimuli s ON s.id = j.value) != 1")" == 0 ]] && ok || bad "a trial mixes the models"
+$BIN analyze --db "$MODELS" --out "$T/models_report" --bootstrap 0 >/dev/null &&
+  [[ -s "$T/models_report/recognition_by_model.csv" && -s "$T/models_report/model_comparison.csv" ]] && ok ||
+  bad "analyze of two models: no per-model tables"
 
 if $BIN analyze --db "$DB" --out "$T/r1" --bootstrap 100 >"$T/a.out"; then
   grep -q "^  all " "$T/a.out" && ok || bad "analyze: no 'all' row on standard output"

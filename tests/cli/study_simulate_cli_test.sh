@@ -94,11 +94,11 @@ server=""
 # --- errors: nothing is created ------------------------------------------------------------------
 expect_error "both --db and --url" "exactly one of --db FILE" "$T/e.sqlite" \
   study simulate --stimuli "$T/set" --db "$T/e.sqlite" --url "$url"
-expect_error "paper observer with a set" "--observer: with --stimuli the observer is 'camera'" \
-  "$T/e.sqlite" study simulate --stimuli "$T/set" --db "$T/e.sqlite" --observer paper
+expect_error "camera observer with a definition" "--study: the camera observer simulates the default study" \
+  "$T/e.sqlite" study simulate --stimuli "$T/set" --db "$T/e.sqlite" --study "$T/study.xml" --observer camera
 expect_error "camera without a set" "--observer: the camera observer needs --stimuli" "$T/e.sqlite" \
   study simulate --db "$T/e.sqlite" --participants 2 --observer camera
-expect_error "--url without a set" "--url: needs --stimuli" "$T/e.sqlite" \
+expect_error "--url without a set" "--url: the paper observer writes a database itself" "$T/e.sqlite" \
   study simulate --url http://127.0.0.1:1 --participants 2
 expect_error "not an http URL" "--url: 'https://x' is not an http:// URL" "$T/e.sqlite" \
   study simulate --stimuli "$T/set" --url https://x

@@ -24,6 +24,18 @@ struct SetSpec {
   std::vector<std::string> models = {};
 };
 
+// The design of the built-in paper set (stimuli/sets/paper.xml): its three utterances, every
+// dimension in both directions, the three intents; small files (only the manifest matters to a
+// simulation).
+inline SetSpec paperDesignSpec() {
+  SetSpec s;
+  s.utterances = {"gurley_brown", "weekend", "small_box"};
+  s.dimensions = {"oac", "spc", "tmp", "flt", "pwr", "rep"};
+  s.intents = {"abrupt", "vigorous", "sluggish"};
+  s.file_bytes = 64;
+  return s;
+}
+
 // The bytes of clip `id`: a fixed function of the id and the offset.
 inline std::string clipBytes(const std::string& id, std::size_t n) {
   std::string out(n, '\0');
