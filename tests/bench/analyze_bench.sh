@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Whole-command benchmark of `gesturelab analyze` on 100,000 responses: a simulated study of the
 # shipped paper.xml over a set of the paper's design (placeholder files, tests/cli/
-# placeholder_set.sh), 4,070 participants (25 trials each: 2 practice, 12 forced choice, 2
-# attention checks, 9 rankings; 5% stop early, a few end at two failed checks: about 100,000
+# placeholder_set.sh), 4,110 participants (25 trials each: 2 practice, 12 forced choice, 2
+# attention checks, 9 rankings; 5% stop early, a few end at two failed checks: 100,077
 # responses), analysed without the bootstrap (target < 2 s)
 # and with the default 1,000 participant resamples (target < 10 s). Prints the median of RUNS
 # runs (default 5) of each, wall time of the whole command (report files fsynced included).
@@ -16,7 +16,7 @@ HERE="$(cd "$(dirname "$0")" && pwd)"
 source "$HERE/../cli/placeholder_set.sh"
 placeholder_set "$T/set"
 "$BIN" study simulate --study "$HERE/../../study/studies/paper.xml" --stimuli "$T/set" \
-  --observer paper --db "$T/study.sqlite" --participants 4070 --seed 1 >/dev/null
+  --observer paper --db "$T/study.sqlite" --participants 4110 --seed 1 >/dev/null
 responses=$(sqlite3 "$T/study.sqlite" "SELECT count(*) FROM responses")
 median() { sort -g | awk '{v[NR] = $1} END {print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2}'; }
 # run LABEL TARGET ARGS...: the medians of RUNS runs' wall time and CPU time (user + system),
