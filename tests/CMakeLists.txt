@@ -194,8 +194,9 @@ gtest_discover_tests(study_tests PROPERTIES LABELS study DISCOVERY_TIMEOUT 60)
 
 # The camera observer on a tiny real set (noise-free recovery of clear pairs, rates falling with
 # the noise, calibration, ranking, refusals) and simulated participants through the HTTP API of
-# an in-process server, checked in the database.
-add_executable(observer_tests study/observer_test.cpp)
+# an in-process server, checked in the database; and the paper observer's simulation of the
+# built-in paper-models set's manifest (expanded, not rendered) under paper-test1.xml.
+add_executable(observer_tests study/observer_test.cpp study/simulate_set_test.cpp)
 target_link_libraries(observer_tests PRIVATE gesturelab::cli gesturelab::study_runner
                       gesturelab::study gesturelab::synth SQLite::SQLite3
                       nlohmann_json::nlohmann_json Threads::Threads GTest::gtest_main
