@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -272,6 +274,70 @@ TEST(Simulate, EachParticipantGetsTheServersTrialsOfTheDefinition) {
                 std::to_string(by_participant[p.id].size()));
     }
   }
+}
+
+// Milliseconds since the epoch of a "YYYY-MM-DDTHH:MM:SS.mmmZ" timestamp.
+std::int64_t epochMs(const std::string& iso) {
+  std::tm t{};
+  int ms = 0;
+  std::sscanf(iso.c_str(), "%d-%d-%dT%d:%d:%d.%dZ", &t.tm_year, &t.tm_mon, &t.tm_mday, &t.tm_hour,
+              &t.tm_min, &t.tm_sec, &ms);
+  t.tm_year -= 1900;
+  t.tm_mon -= 1;
+  return static_cast<std::int64_t>(timegm(&t)) * 1000 + ms;
+}
+
+// The list each participant got is the server's for their arrival: the least-filled list over
+// the slots held then (docs/study-runner.md, "Slot hold"), recomputed here from the database's
+// own times: a completed session holds its slot, an unfinished one until the hold time has
+// passed since its last answer (or its start), an ended one none.
+TEST(Simulate, ListsAreTheServersLeastFilledOverHeldSlots) {
+  const TempDir dir("gesturelab_sim");
+  const SmallStudy files =
+      smallStudy(dir,
+                 "<forced-choice lists=\"3\"><attention-checks count=\"1\" max-failures=\"1\"/>"
+                 "</forced-choice><slot-hold minutes=\"40\"/>",
+                 [] {
+                   testing::SetSpec spec;
+                   spec.intents = {};
+                   return spec;
+                 }());
+  const SimulatedStudy study = loadSimulatedStudy(files.definition, files.set_dir);
+  ASSERT_EQ(study.design.lists, 3);
+  const std::string db = dir.file("s.sqlite");
+  SimulationOptions so;
+  so.participants = 150;
+  so.seed = 12;
+  const SimulationSummary sum = simulate(db, study, so);
+  // Enough sessions that do not complete (5% stop, 3% fail their one check) to matter.
+  ASSERT_GE(sum.participants - sum.completed, 5);
+  RunnerDb rdb = RunnerDb::open(db);
+  std::map<std::string, std::int64_t> list;
+  for (const SessionRow& s : rdb.sessions()) list[s.participant_id] = s.list;
+  std::map<std::string, std::vector<std::int64_t>> answers;
+  for (const ResponseRow& r : rdb.responses())
+    answers[r.participant_id].push_back(epochMs(r.answered_at));
+  std::map<std::string, std::int64_t> ended;
+  for (const SessionEndRow& e : rdb.sessionEnds()) ended[e.participant_id] = epochMs(e.ended_at);
+  const std::vector<ParticipantRow> participants = rdb.participants();  // in id order: arrival
+  const std::int64_t hold_ms = 40 * 60000;
+  int not_round_robin = 0;
+  for (std::size_t i = 0; i < participants.size(); ++i) {
+    const std::int64_t now = epochMs(participants[i].created_at);
+    std::vector<int> held(3, 0);
+    for (std::size_t j = 0; j < i; ++j) {
+      const ParticipantRow& p = participants[j];
+      const bool completed = p.completed_at && epochMs(*p.completed_at) <= now;
+      const bool is_ended = ended.count(p.id) && ended.at(p.id) <= now;
+      std::int64_t last = epochMs(p.created_at);
+      for (std::int64_t a : answers[p.id])
+        if (a <= now) last = std::max(last, a);
+      if (completed || (!is_ended && now - last < hold_ms)) ++held[list.at(p.id)];
+    }
+    EXPECT_EQ(list.at(participants[i].id), leastFilledList(held)) << participants[i].id;
+    not_round_robin += list.at(participants[i].id) != static_cast<std::int64_t>(i % 3);
+  }
+  EXPECT_GT(not_round_robin, 0) << "the ended and abandoned sessions change the dealing";
 }
 
 // `gesturelab analyze` reads it as a database of the server: the recognition table has
