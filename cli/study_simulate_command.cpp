@@ -339,12 +339,13 @@ CLI::App* StudySimulateCommand::add(CLI::App& study) {
                    "new database (refuses an existing file)")
       ->type_name("FILE");
   simulate_
-      ->add_option("--url", url, "with --stimuli: a running server of that set (http://HOST:PORT)")
+      ->add_option("--url", url, "camera: a running server of the set --stimuli (http://HOST:PORT)")
       ->type_name("URL");
   simulate_
       ->add_option("--participants", participants,
                    "how many participants (1.." + std::to_string(study::kMaxSimulatedParticipants) +
-                       "; default " + std::to_string(kDefaultApiParticipants) + " with --stimuli)")
+                       "; camera: default " + std::to_string(kDefaultApiParticipants) +
+                       "; paper: required)")
       ->check(CLI::Range(1, study::kMaxSimulatedParticipants));
   simulate_->add_option("--seed", seed, "seed of the simulation")->capture_default_str();
   simulate_
