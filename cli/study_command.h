@@ -13,7 +13,7 @@ namespace gesturelab::cli {
 
 // Prints the study simulated (the definition's name, the set, the lists), what was written
 // (participants, trials, responses, the file) and the observer's expected recognition table over
-// the design's dimensions.
+// the design's dimensions (none without a forced-choice block).
 void printSimulation(const study::SimulationSummary& summary, const std::string& db,
                      const study::SimulatedStudy& study, const study::Observer& observer,
                      std::ostream& out);

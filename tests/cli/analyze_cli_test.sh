@@ -50,6 +50,14 @@ expect_error "simulate: no set" "--stimuli: required without a study definition"
 expect_error "simulate: the definition names no set" "--stimuli: the study definition .*paper.xml names no set" \
   "$T/o.sqlite" study simulate --study "$PAPER_STUDY" --db "$T/o.sqlite" --participants 2
 
+# paper-test2.xml: the ranking block alone, the 9 groups for everybody; no recognition expected.
+$BIN study simulate --study "$ROOT/study/studies/paper-test2.xml" --stimuli "$T/paper" --db "$T/test2.sqlite" \
+  --participants 4 >"$T/test2.out" && ok || bad "simulate paper-test2: $(cat "$T/test2.out")"
+grep -q "Expected recognition" "$T/test2.out" && bad "paper-test2: an expected recognition table" || ok
+[[ "$(rows "$T/test2.sqlite" "SELECT DISTINCT count(*) || ' ' || group_concat(DISTINCT kind) FROM trials GROUP BY participant_id")" == \
+   "9 ranking" && "$(rows "$T/test2.sqlite" "SELECT count(*) FROM simulation_ranking")" == 12 ]] && ok ||
+  bad "paper-test2: not 9 ranking trials a participant with the ranking model"
+
 # --- a small set and definition: the set's pairs, the definition's counts ----------------------
 PSET_UTTERANCES="u1 u2" PSET_DIMENSIONS="spc tmp pwr" PSET_INTENTS="abrupt sluggish" \
   placeholder_set "$T/small"
