@@ -373,7 +373,7 @@ SimulationSummary simulate(const std::string& db_path, const SimulatedStudy& stu
           now_ms += kTrialLoadMs;
         }
         if (!session.ended_ms && k == plan.size()) {
-          session.completed_ms = session.answers_ms.back();
+          session.completed_ms = session.answers_ms.empty() ? start_ms : session.answers_ms.back();
           store.setCompleted(id, timestamp(*session.completed_ms));
           ++summary.completed;
         }
