@@ -140,7 +140,7 @@ ObserverModel calibrate(const ObserverModel& start, const std::vector<LabelledPa
                         const std::array<double, 6>& target, int iterations, int draws,
                         std::uint64_t seed);
 
-// §6's recognition rates per dimension (the paper observer's diagonal, study/simulate.h).
+// §6's recognition rates per dimension (the paper observer's diagonal, study/paper_observer.h).
 std::array<double, 6> paperRecognitionRates();
 
 }  // namespace gesturelab::study
