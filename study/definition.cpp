@@ -356,6 +356,22 @@ std::string StudyDefinition::rankingQuestion(const std::string& lang) const {
   return kDefaultRankingQuestion;
 }
 
+void checkStudySet(const std::string& study_file, const std::string& definition_stimuli_dir,
+                   const std::string& stimuli_dir) {
+  if (study_file.empty()) {
+    if (stimuli_dir.empty())
+      throw StudyError("--stimuli", "required without a study definition (--study)");
+    return;
+  }
+  if (!definition_stimuli_dir.empty() && !stimuli_dir.empty())
+    throw StudyError("--stimuli", "the study definition " + study_file +
+                                      " names its set (<stimuli dir>); leave --stimuli out or "
+                                      "remove <stimuli> from the definition");
+  if (definition_stimuli_dir.empty() && stimuli_dir.empty())
+    throw StudyError("--stimuli", "the study definition " + study_file +
+                                      " names no set (<stimuli dir>): give --stimuli");
+}
+
 StudyDefinition defaultDefinition(int lists, const std::string& completion_code,
                                   const std::string& redirect) {
   StudyDefinition d;

@@ -83,6 +83,13 @@ struct StudyDefinition {
 StudyDefinition defaultDefinition(int lists, const std::string& completion_code,
                                   const std::string& redirect);
 
+// Which of the definition and the command line names the set a study shows: with `study_file`,
+// exactly one of the definition's <stimuli dir> (`definition_stimuli_dir`) and --stimuli
+// (`stimuli_dir`); without it (the default study), --stimuli. Throws StudyError (subject
+// "--stimuli") otherwise. The server and the simulation both ask it.
+void checkStudySet(const std::string& study_file, const std::string& definition_stimuli_dir,
+                   const std::string& stimuli_dir);
+
 // Reads and checks a definition file. Throws StudyError whose subject is "FILE:LINE" (the element
 // or attribute at fault) for unknown elements or attributes, bad numbers, values out of range,
 // a boolean other than true or false, a repeated element, an unreadable or malformed text file,

@@ -6,6 +6,8 @@
 #include <cstring>
 #include <ctime>
 
+#include "study/randomise.h"
+
 namespace gesturelab::study {
 
 std::size_t Participant::current() const {
@@ -93,7 +95,9 @@ std::vector<int> Participants::heldSlots(std::int64_t now_ms, std::int64_t hold_
   for (const auto& [id, p] : by_id_) {
     const auto l = static_cast<std::size_t>(p.session.list);
     if (l >= held.size()) continue;
-    if (p.row.completed_at || (!p.ended && now_ms - p.last_activity_ms < hold_ms)) ++held[l];
+    if (holdsSlot(p.row.completed_at.has_value(), p.ended.has_value(), now_ms, p.last_activity_ms,
+                  hold_ms))
+      ++held[l];
   }
   return held;
 }

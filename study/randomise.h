@@ -107,6 +107,15 @@ std::vector<PlannedTrial> planTrials(const StudyDesign& design, int list, std::u
 // index among equals. `filled[i]` is list i's count; its size is the number of lists.
 int leastFilledList(const std::vector<int>& filled);
 
+// Whether a session holds its list's slot at `now_ms` (docs/study-runner.md, lists): a completed
+// one for good, an ended one (failed attention checks) never, any other while it was active (its
+// start or last answer, `last_activity_ms`) less than `hold_ms` ago. The server's count
+// (study/participants.h) and the simulation's (study/simulate.cpp) both apply it.
+inline bool holdsSlot(bool completed, bool ended, std::int64_t now_ms,
+                      std::int64_t last_activity_ms, std::int64_t hold_ms) {
+  return completed || (!ended && now_ms - last_activity_ms < hold_ms);
+}
+
 // The random numbers: SplitMix64 (Steele, Lea & Flood 2014), the same on every platform, and an
 // unbiased integer below n by rejection (Lemire 2019's bound). std:: distributions are not used
 // because their output differs between standard libraries.

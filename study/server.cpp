@@ -143,8 +143,7 @@ struct StudyServer::Impl {
   // that a definition also makes are refused rather than silently overridden.
   StudyDefinition loadDefinition() const {
     if (opt.study_file.empty()) {
-      if (opt.stimuli_dir.empty())
-        throw StudyError("--stimuli", "required without a study definition (--study)");
+      checkStudySet("", "", opt.stimuli_dir);
       return defaultDefinition(opt.lists, opt.completion_code, opt.redirect);
     }
     StudyDefinition d = readDefinition(opt.study_file);
@@ -154,13 +153,7 @@ struct StudyServer::Impl {
       throw StudyError("--completion-code", why + "change <completion code> there");
     if (opt.redirect != kDefaultRedirect)
       throw StudyError("--redirect", why + "change <completion redirect> there");
-    if (!d.stimuli_dir.empty() && !opt.stimuli_dir.empty())
-      throw StudyError("--stimuli", "the study definition " + opt.study_file +
-                                        " names its set (<stimuli dir>); leave --stimuli out or "
-                                        "remove <stimuli> from the definition");
-    if (d.stimuli_dir.empty() && opt.stimuli_dir.empty())
-      throw StudyError("--stimuli", "the study definition " + opt.study_file +
-                                        " names no set (<stimuli dir>): give --stimuli");
+    checkStudySet(opt.study_file, d.stimuli_dir, opt.stimuli_dir);
     return d;
   }
 

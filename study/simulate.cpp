@@ -220,19 +220,19 @@ class SlotCount {
     std::vector<int> held = settled_;
     std::vector<Session> still;
     for (Session& s : active_) {
-      if (s.completed_ms && *s.completed_ms <= now) {
-        ++settled_[static_cast<std::size_t>(s.list)];
-        ++held[static_cast<std::size_t>(s.list)];
-        continue;
-      }
-      if (s.ended_ms && *s.ended_ms <= now) continue;
+      const bool completed = s.completed_ms && *s.completed_ms <= now;
+      const bool ended = s.ended_ms && *s.ended_ms <= now;
       const auto it = std::upper_bound(s.answers_ms.begin(), s.answers_ms.end(), now);
       const std::int64_t last = it == s.answers_ms.begin() ? s.start_ms : *(it - 1);
-      if (now - last < hold_ms_) {
+      if (holdsSlot(completed, ended, now, last, hold_ms_))
         ++held[static_cast<std::size_t>(s.list)];
-      } else if (it == s.answers_ms.end() && !s.completed_ms && !s.ended_ms) {
-        continue;  // abandoned, idle past the hold: never again
+      if (completed) {
+        ++settled_[static_cast<std::size_t>(s.list)];  // holds its slot for good
+        continue;
       }
+      if (ended) continue;  // holds none, for good
+      if (now - last >= hold_ms_ && it == s.answers_ms.end() && !s.completed_ms && !s.ended_ms)
+        continue;  // abandoned, idle past the hold: never again
       still.push_back(std::move(s));
     }
     active_ = std::move(still);
@@ -266,18 +266,11 @@ StimulusRow stimulusRow(const SetEntry& e) {
 SimulatedStudy loadSimulatedStudy(const std::string& study_file, const std::string& stimuli_dir) {
   SimulatedStudy s;
   if (study_file.empty()) {
-    if (stimuli_dir.empty())
-      throw StudyError("--stimuli", "required without a study definition (--study)");
+    checkStudySet("", "", stimuli_dir);
     s.definition = defaultDefinition(1, "", kDefaultRedirectUrl);
   } else {
     s.definition = readDefinition(study_file);
-    if (!s.definition.stimuli_dir.empty() && !stimuli_dir.empty())
-      throw StudyError("--stimuli", "the study definition " + study_file +
-                                        " names its set (<stimuli dir>); leave --stimuli out or "
-                                        "remove <stimuli> from the definition");
-    if (s.definition.stimuli_dir.empty() && stimuli_dir.empty())
-      throw StudyError("--stimuli", "the study definition " + study_file +
-                                        " names no set (<stimuli dir>): give --stimuli");
+    checkStudySet(study_file, s.definition.stimuli_dir, stimuli_dir);
   }
   s.set =
       loadStimulusSet(s.definition.stimuli_dir.empty() ? stimuli_dir : s.definition.stimuli_dir);
