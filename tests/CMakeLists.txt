@@ -188,6 +188,10 @@ set_target_properties(study_load_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMA
 add_test(NAME standalone COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/repo/standalone_test.sh
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(standalone PROPERTIES LABELS repo)
+# No function over 150 lines and no file over 800 outside tests/ (docs/design.md, Conventions).
+add_test(NAME sizes COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/repo/function_lengths.py --check
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(sizes PROPERTIES LABELS repo)
 
 # The study runner: the randomisation's invariants over many seeds, and the HTTP API on an
 # ephemeral loopback port over a temporary database (refusals, Range, admin, restart, kill -9),
