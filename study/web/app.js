@@ -23,6 +23,19 @@
     for (const kid of kids) if (kid) e.append(kid);
     return e;
   };
+  // A video's box follows the video's own aspect ratio (style.css: aspect-ratio and a width
+  // that keeps its height under --video-max-h), so the card shows no black bars. 4:3 until the
+  // metadata says otherwise.
+  const fitVideo = (video) => {
+    const fit = () => {
+      if (!video.videoWidth || !video.videoHeight) return;
+      video.style.setProperty('--ar-w', video.videoWidth);
+      video.style.setProperty('--ar-h', video.videoHeight);
+    };
+    video.addEventListener('loadedmetadata', fit);
+    fit();
+    return video;
+  };
   const show = (...nodes) => { app.replaceChildren(...nodes.filter(Boolean)); const h = app.querySelector('h1'); if (h) { h.tabIndex = -1; h.focus(); } };
 
   async function api(method, path, body) {
@@ -83,7 +96,7 @@
         const label = fmt(T.example_label, { name: d.name, answer: d[ex.direction] || ex.direction });
         const clips = el('div', { class: 'clips' }, ...ex.clips.map((c, i) => el('div', { class: 'clip' },
           el('div', { class: 'label', text: fmt(T.clip_label, { label: 'AB'[i] }) }),
-          el('video', { src: c.url, controls: true, preload: 'metadata', playsinline: true, muted: true, 'aria-label': label + ' ' + fmt(T.clip_label, { label: 'AB'[i] }) }))));
+          fitVideo(el('video', { src: c.url, controls: true, preload: 'metadata', playsinline: true, muted: true, 'aria-label': label + ' ' + fmt(T.clip_label, { label: 'AB'[i] }) })))));
         examples.append(el('figure', { class: 'example', 'data-dimension': ex.dimension, 'data-direction': ex.direction },
           el('figcaption', { text: label }), clips));
       }
@@ -111,14 +124,17 @@
   }
 
   // A clip's video with its play/replay button and playback events (sent to the server, which
-  // answers whether the trial is now answerable).
-  function clipView(trial, clip, label, onAnswerable) {
+  // answers whether the trial is now answerable). `side` (the ranking's place and moves) goes
+  // beside the video with the clip's own controls; box.restart() plays it from the start.
+  function clipView(trial, clip, label, onAnswerable, side) {
     const video = el('video', { src: clip.url, preload: 'auto', playsinline: true, muted: true, 'aria-label': fmt(T.clip_label, { label }) });
     video.muted = true;
+    fitVideo(video);
     const send = (type, extra = {}) => api('POST', '/api/event', { trial: trial.index, position: clip.position, type, media_time: video.currentTime || 0, ...extra })
       .then((r) => { if (r.status === 200 && r.json.answerable) onAnswerable(); });
     const box = el('div', { class: 'clip' + (clip.ended ? ' ended' : ''), 'data-position': clip.position });
-    const play = el('button', { class: 'play', type: 'button', text: fmt(clip.ended ? T.replay : T.play, { label }), onclick: () => { video.currentTime = 0; video.play(); } });
+    box.restart = () => { video.currentTime = 0; return video.play().catch(() => {}); };
+    const play = el('button', { class: 'play', type: 'button', text: fmt(clip.ended ? T.replay : T.play, { label }), onclick: () => box.restart() });
     video.addEventListener('play', () => send('play'));
     video.addEventListener('pause', () => { if (!video.ended) send('pause'); });
     video.addEventListener('seeked', () => { if (video.currentTime > 0.05) send('seek'); });
@@ -130,7 +146,9 @@
       send('ended');
     });
     const report = el('button', { type: 'button', class: 'report', text: T.does_not_play, onclick: () => { send('no_play'); report.replaceWith(el('span', { text: T.reported })); } });
-    box.append(el('div', { class: 'label', text: fmt(T.clip_label, { label }) }), video, el('div', { class: 'row' }, play, report));
+    const name = el('div', { class: 'label', text: fmt(T.clip_label, { label }) });
+    if (side) box.append(video, el('div', { class: 'side' }, side[0], name, play, side[1], report));
+    else box.append(name, video, el('div', { class: 'row' }, play, report));
     return box;
   }
 
@@ -189,35 +207,56 @@
     const onAnswerable = () => { answerable = true; submit.disabled = false; hint.hidden = true; };
     // The study's question in this page's language (the server's English text otherwise).
     const question = T.ranking_question ? fmt(T.ranking_question, { intent }) : trial.question;
+    // The four places, 1 to 4 in reading order (a 2x2 grid on wide screens, one column on a
+    // phone). Each place card is focusable and named "Place N: video L"; Alt (or Ctrl) with
+    // ArrowUp/ArrowLeft moves it one place earlier, with ArrowDown/ArrowRight one place later,
+    // as do its Move earlier / Move later buttons; a status line says where it went.
     const list = el('ol', { class: 'ranking', 'aria-label': question });
-    const renumber = () => list.querySelectorAll('li').forEach((li, i) => { li.querySelector('.place').textContent = fmt(T.position, { n: i + 1 }); });
+    const status = el('p', { id: 'ranking-status', class: 'visually-hidden', role: 'status' });
+    const renumber = () => list.querySelectorAll('li').forEach((li, i) => {
+      li.querySelector('.place').textContent = fmt(T.position, { n: i + 1 });
+      li.setAttribute('aria-label', fmt(T.place_name, { n: i + 1, label: li.dataset.label }));
+    });
+    const announce = (li) => {
+      const n = [...list.children].indexOf(li) + 1;
+      status.textContent = fmt(T.moved, { n, label: li.dataset.label });
+    };
     const move = (li, delta) => {
       const sib = delta < 0 ? li.previousElementSibling : li.nextElementSibling;
       if (!sib) return;
       if (delta < 0) list.insertBefore(li, sib); else list.insertBefore(sib, li);
       renumber();
+      announce(li);
       li.focus();
     };
+    const boxes = [];
     trial.clips.forEach((c, i) => {
-      const li = el('li', { tabindex: 0, 'data-position': c.position, onkeydown: (ev) => {
-        if (ev.target !== li) return;
-        if (ev.key === 'ArrowUp' && (ev.altKey || ev.ctrlKey)) { ev.preventDefault(); move(li, -1); }
-        if (ev.key === 'ArrowDown' && (ev.altKey || ev.ctrlKey)) { ev.preventDefault(); move(li, 1); }
+      const label = String(i + 1);
+      const li = el('li', { tabindex: 0, 'data-position': c.position, 'data-label': label, 'aria-describedby': 'ranking-keys', onkeydown: (ev) => {
+        if (ev.target !== li || !(ev.altKey || ev.ctrlKey)) return;
+        if (ev.key === 'ArrowUp' || ev.key === 'ArrowLeft') { ev.preventDefault(); move(li, -1); }
+        if (ev.key === 'ArrowDown' || ev.key === 'ArrowRight') { ev.preventDefault(); move(li, 1); }
       } });
-      li.append(el('span', { class: 'place' }), clipView(trial, c, String(i + 1), onAnswerable),
-        el('div', { class: 'moves' },
-          el('button', { type: 'button', class: 'up', text: T.move_up, onclick: () => move(li, -1) }),
-          el('button', { type: 'button', class: 'down', text: T.move_down, onclick: () => move(li, 1) })));
+      const moves = el('div', { class: 'moves' },
+        el('button', { type: 'button', class: 'up', text: T.move_up, 'aria-label': fmt(T.move_up_name, { label }), onclick: () => move(li, -1) }),
+        el('button', { type: 'button', class: 'down', text: T.move_down, 'aria-label': fmt(T.move_down_name, { label }), onclick: () => move(li, 1) }));
+      const box = clipView(trial, c, label, onAnswerable, [el('span', { class: 'place' }), moves]);
+      boxes.push(box);
+      li.append(box);
       list.append(li);
     });
     renumber();
-    if (window.Sortable) window.Sortable.create(list, { animation: 120, forceFallback: true, filter: 'button, video', preventOnFilter: false, onEnd: renumber });
+    if (window.Sortable) window.Sortable.create(list, { animation: 120, forceFallback: true, filter: 'button, video', preventOnFilter: false,
+      onEnd: (ev) => { renumber(); if (ev.oldIndex !== ev.newIndex) announce(ev.item); } });
     // forceFallback: SortableJS's own pointer dragging, the same for mouse and touch.
+    const playAll = el('button', { id: 'play-all', type: 'button', text: T.play_all, onclick: () => boxes.forEach((b) => b.restart()) });
     submit.addEventListener('click', () => {
       submit.disabled = true;
       answer({ trial: trial.index, order: [...list.querySelectorAll('li')].map((li) => Number(li.dataset.position)) });
     });
-    show(...header(trial), el('p', { id: 'ranking-question', text: question }), list, hint, submit);
+    show(...header(trial), el('p', { id: 'ranking-question', text: question }),
+      el('div', { class: 'ranking-tools' }, playAll, el('p', { id: 'ranking-keys', class: 'keys-hint', text: T.ranking_keys })),
+      list, status, hint, submit);
   }
 
   async function answer(body) {
