@@ -1,5 +1,6 @@
 # Shared by the study's browser checks (sourced after common.sh): a tiny stimulus set of real MP4s
-# in $T/set — ffmpeg's testsrc, 64x48, 0.6 s, each clip a different hue — with a neutral clip, two
+# in $T/set — ffmpeg's testsrc, 64x48 (4:3; the ranking group's strong, slight and inconsistent
+# clips 64x36, 16:9), 0.6 s, each clip a different hue — with a neutral clip, two
 # spc and two tmp modifications and an abrupt ranking group (strong, slight, inconsistent), and
 # its manifest.json (docs/formats.md section 14).
 mkdir -p "$T/set/clips"
@@ -10,7 +11,10 @@ entries=()
 i=0
 for c in "${clips[@]}"; do
   IFS=: read -r id role dim dir <<<"$c"
-  ffmpeg -v error -f lavfi -i "testsrc=size=64x48:rate=25:duration=0.6" -vf "hue=h=$((i * 40))" \
+  # The ranking group's own clips are 16:9, the rest 4:3: the pages must follow each clip's ratio.
+  size=64x48
+  [[ "$id" == u-abrupt-* ]] && size=64x36
+  ffmpeg -v error -f lavfi -i "testsrc=size=$size:rate=25:duration=0.6" -vf "hue=h=$((i * 40))" \
     -c:v libx264 -pix_fmt yuv420p -movflags +faststart -y "$T/set/clips/$id.mp4"
   sha=$(sha256sum "$T/set/clips/$id.mp4" | cut -d' ' -f1)
   j() { [[ -n "$1" ]] && echo "\"$1\"" || echo null; }
