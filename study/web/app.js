@@ -221,13 +221,14 @@
       const n = [...list.children].indexOf(li) + 1;
       status.textContent = fmt(T.moved, { n, label: li.dataset.label });
     };
-    const move = (li, delta) => {
+    // Focus stays on what moved it: the place, or the button pressed.
+    const move = (li, delta, focus = li) => {
       const sib = delta < 0 ? li.previousElementSibling : li.nextElementSibling;
       if (!sib) return;
       if (delta < 0) list.insertBefore(li, sib); else list.insertBefore(sib, li);
       renumber();
       announce(li);
-      li.focus();
+      focus.focus();
     };
     const boxes = [];
     trial.clips.forEach((c, i) => {
@@ -238,8 +239,8 @@
         if (ev.key === 'ArrowDown' || ev.key === 'ArrowRight') { ev.preventDefault(); move(li, 1); }
       } });
       const moves = el('div', { class: 'moves' },
-        el('button', { type: 'button', class: 'up', text: T.move_up, 'aria-label': fmt(T.move_up_name, { label }), onclick: () => move(li, -1) }),
-        el('button', { type: 'button', class: 'down', text: T.move_down, 'aria-label': fmt(T.move_down_name, { label }), onclick: () => move(li, 1) }));
+        el('button', { type: 'button', class: 'up', text: T.move_up, 'aria-label': fmt(T.move_up_name, { label }), onclick: (ev) => move(li, -1, ev.currentTarget) }),
+        el('button', { type: 'button', class: 'down', text: T.move_down, 'aria-label': fmt(T.move_down_name, { label }), onclick: (ev) => move(li, 1, ev.currentTarget) }));
       const box = clipView(trial, c, label, onAnswerable, [el('span', { class: 'place' }), moves]);
       boxes.push(box);
       li.append(box);
