@@ -135,9 +135,10 @@ try {
       await shot(page, '6-ranking-played-1280x800');
       const before = await positions();
       // Drag the last clip (place 4, bottom right) onto place 1 (top left), then move the (new)
-      // third one a place earlier by keyboard (Alt+ArrowUp) and the first a place later
-      // (Alt+ArrowRight). Drags the clip at `position` to place 1 with the mouse, slowly
-      // (SortableJS animates every reorder for 120 ms); a machine under load may need a second try.
+      // third one a place earlier by keyboard (Alt+ArrowUp), the first a place later
+      // (Alt+ArrowRight) and the fourth a place earlier (its button). Drags the clip at
+      // `position` to place 1 with the mouse, slowly (SortableJS animates every reorder for
+      // 120 ms); a machine under load may need a second try.
       const dragToTop = async (position) => {
         const from = await page.locator(`ol.ranking li[data-position="${position}"] .place`).boundingBox();
         const to = await page.locator('ol.ranking li:nth-child(1) .place').boundingBox();
@@ -174,6 +175,15 @@ try {
       order = await positions();
       const expect = [up[1], up[0], up[2], up[3]];
       if (String(order) !== String(expect)) fail(`Alt+ArrowRight: ${up} -> ${order}, expected ${expect}`);
+      // Place 4's Move earlier by Enter: the video to place 3, the focus still on that button.
+      const right = order;
+      await page.focus('ol.ranking li:nth-child(4) button.up');
+      await page.keyboard.press('Enter');
+      order = await positions();
+      const expectEarlier = [right[0], right[1], right[3], right[2]];
+      if (String(order) !== String(expectEarlier)) fail(`Move earlier: ${right} -> ${order}, expected ${expectEarlier}`);
+      const focusAfter = await page.evaluate(() => [document.activeElement.className, document.activeElement.closest('li').dataset.position]);
+      if (String(focusAfter) !== `up,${right[3]}`) fail(`after Move earlier the focus is on ${focusAfter}`);
       await shot(page, '6-ranking-after-1280x800');
       await page.click('#submit');
     } else {
