@@ -154,7 +154,8 @@ add_test(NAME study_chromium COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/outside/study_c
          $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
 set_tests_properties(study_chromium PROPERTIES LABELS "outside;study" TIMEOUT 180)
 # Keyboard-only sessions in Firefox (WebDriver BiDi) and Chromium through puppeteer-core, at a
-# phone's 390x844 and at 1280x720: no horizontal scroll, every control reached by Tab, the rows.
+# phone's 390x844 and at 1280x800: no horizontal scroll, no black bars, the layouts, every
+# control reached by Tab, the rows.
 add_test(NAME study_firefox COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/outside/study_firefox_test.sh
          $<TARGET_FILE:gesturelab> ${PROJECT_SOURCE_DIR})
 set_tests_properties(study_firefox PROPERTIES LABELS "outside;study" TIMEOUT 420)

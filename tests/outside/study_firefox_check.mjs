@@ -1,10 +1,14 @@
 // Whole participant sessions of the study runner's pages, KEYBOARD ONLY (Tab, Shift+Tab, Enter,
 // Space, arrow keys, typing into a select), in Firefox (Debian's firefox-esr over WebDriver BiDi)
 // and in Chromium (Debian's, over CDP), both driven by puppeteer-core, at a phone-sized viewport
-// (390x844) and at 1280x720. On every page: no horizontal scroll, and every visible control is
-// reached by Tab (one radio per group: the arrow keys reach the others). Then the database rows of
-// each session. Usage: node study_firefox_check.mjs URL DB.sqlite [SCREENSHOT_DIR]
+// (390x844) and at 1280x800. On every page: no horizontal scroll, no video box more than 10 %
+// black bars, and every visible control is reached by Tab (one radio per group: the arrow keys
+// reach the others); the forced choice's A and B stacked on the phone and side by side at
+// 1280x800; at 1280x800 (and at 1280x720) the ranking's four places inside the viewport as the
+// trial first shows (study_layout.mjs). Then the database rows of each session.
+// Usage: node study_firefox_check.mjs URL DB.sqlite [SCREENSHOT_DIR]
 import puppeteer from 'puppeteer-core';
+import { videoBars, rankingInView, choiceArrangement } from './study_layout.mjs';
 import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
@@ -17,9 +21,9 @@ const MAX_TABS = 80;  // presses before a control counts as unreachable
 
 const RUNS = [
   { browser: 'firefox', width: 390, height: 844 },
-  { browser: 'firefox', width: 1280, height: 720 },
+  { browser: 'firefox', width: 1280, height: 800 },
   { browser: 'chrome', width: 390, height: 844 },
-  { browser: 'chrome', width: 1280, height: 720 },
+  { browser: 'chrome', width: 1280, height: 800 },
 ];
 
 async function launch(kind) {
@@ -90,10 +94,18 @@ async function session(browser, run, pid) {
     if (!(await walk(() => focused(selector))))
       fail(`'${selector}' is not reachable by Tab (focus on ${await active()})`);
   };
-  // The page fits the viewport's width, and Tab reaches every visible, enabled control.
+  // The page fits the viewport's width, its videos show no black bars, and Tab reaches every
+  // visible, enabled control.
+  const wide = run.width >= 1000;
   const checkPage = async (label) => {
     const over = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
     if (over > 1) fail(`${label}: scrolls horizontally by ${over} px`);
+    const bars = await videoBars(page);
+    if (bars.length) fail(`${label}: ${bars.join('; ')}`);
+    if (await page.$('.clips')) {
+      const a = await choiceArrangement(page);
+      if (a !== (wide ? 'side' : 'stacked')) fail(`${label}: A and B not ${wide ? 'side by side' : 'stacked'}: ${a}`);
+    }
     const controls = await page.evaluate(() => {
       const keys = [];
       document.querySelectorAll('button, input, select, textarea, a[href], [tabindex="0"]').forEach((e, i) => {
@@ -144,6 +156,15 @@ async function session(browser, run, pid) {
   for (let i = 0; i < COUNT; ++i) {
     await waitHeading(`Task ${i + 1} of ${COUNT}`);
     if (await page.$('ol.ranking')) {
+      if (wide) {
+        // As the trial first shows: the four places in view, at 1280x800 and at 1280x720.
+        for (const height of [run.height, 720]) {
+          await page.setViewport({ width: run.width, height });
+          const view = await rankingInView(page);
+          if (view.length) fail(`ranking at ${run.width}x${height}: ${view.join('; ')}`);
+        }
+        await page.setViewport({ width: run.width, height: run.height });
+      }
       await playAll();
       await checkPage('ranking');
       const positions = () => page.$$eval('ol.ranking li', (lis) => lis.map((li) => Number(li.dataset.position)));

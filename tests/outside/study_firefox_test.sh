@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Keyboard-only participant sessions of `gesturelab study serve` in Firefox (Debian's firefox-esr,
-# WebDriver BiDi) and Chromium, both through puppeteer-core, at 390x844 (a phone) and 1280x720:
-# no horizontal scroll, every control reached by Tab, and the database rows of each session
+# WebDriver BiDi) and Chromium, both through puppeteer-core, at 390x844 (a phone) and 1280x800:
+# no horizontal scroll, no black bars, A and B stacked / side by side, the four ranking places in
+# view at 1280x800 and 1280x720, every control reached by Tab, and the database rows of each session
 # (study_firefox_check.mjs). The set: the Chromium test's tiny set of real MP4s (ffmpeg's testsrc,
-# 64x48, 0.6 s). SHOTS=DIR keeps the screenshots to look at.
+# 64x48 and 64x36, 0.6 s). SHOTS=DIR keeps the screenshots to look at.
 set -euo pipefail
 source "$(dirname "$0")/common.sh" "$1" "$2" puppeteer-core
 for exe in /usr/bin/firefox-esr /usr/bin/chromium; do
