@@ -51,10 +51,12 @@ try {
       // From the top of the page, as it first shows.
       await page.evaluate(() => new Promise((r) => { window.scrollTo(0, 0); requestAnimationFrame(() => requestAnimationFrame(r)); }));
       await page.evaluate(axeSource);
-      const violations = await page.evaluate(async () => (await window.axe.run(document, { resultTypes: ['violations'] })).violations
-        .filter((v) => v.impact === 'serious' || v.impact === 'critical')
-        .map((v) => `${v.id} (${v.impact}) at ${v.nodes.map((n) => n.target.join(' ')).join(', ')}`));
+      const found = await page.evaluate(async () => (await window.axe.run(document, { resultTypes: ['violations'] })).violations
+        .map((v) => [v.impact, `${v.id} (${v.impact}) at ${v.nodes.map((n) => n.target.join(' ')).join(', ')}`]));
+      const violations = found.filter(([impact]) => impact === 'serious' || impact === 'critical').map(([, text]) => text);
       if (violations.length) fail(`${label}: axe-core: ${violations.join('; ')}`);
+      // The lesser ones are printed, not failed.
+      for (const [, text] of found) console.log(`study_chromium_check: ${label}: axe-core (not failed): ${text}`);
       const problems = [...await horizontalScroll(page), ...await videoBars(page), ...await atSize(size)];
       if (problems.length) fail(`${label}: ${problems.join('; ')}`);
       await shot(page, `${kind}-${size.width}x${size.height}`);
