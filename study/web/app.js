@@ -209,8 +209,9 @@
     const question = T.ranking_question ? fmt(T.ranking_question, { intent }) : trial.question;
     // The four places, 1 to 4 in reading order (a 2x2 grid on wide screens, one column on a
     // phone). Each place card is focusable and named "Place N: video L"; Alt (or Ctrl) with
-    // ArrowUp/ArrowLeft moves it one place earlier, with ArrowDown/ArrowRight one place later,
-    // as do its Move earlier / Move later buttons; a status line says where it went.
+    // ArrowUp moves it one place earlier, with ArrowDown one place later, as do its Move earlier
+    // / Move later buttons; a status line says where it went. (Not Alt+ArrowLeft/Right: those
+    // are the browsers' Back and Forward.)
     const list = el('ol', { class: 'ranking', 'aria-label': question });
     const status = el('p', { id: 'ranking-status', class: 'visually-hidden', role: 'status' });
     const renumber = () => list.querySelectorAll('li').forEach((li, i) => {
@@ -235,8 +236,8 @@
       const label = String(i + 1);
       const li = el('li', { tabindex: 0, 'data-position': c.position, 'data-label': label, 'aria-describedby': 'ranking-keys', onkeydown: (ev) => {
         if (ev.target !== li || !(ev.altKey || ev.ctrlKey)) return;
-        if (ev.key === 'ArrowUp' || ev.key === 'ArrowLeft') { ev.preventDefault(); move(li, -1); }
-        if (ev.key === 'ArrowDown' || ev.key === 'ArrowRight') { ev.preventDefault(); move(li, 1); }
+        if (ev.key === 'ArrowUp') { ev.preventDefault(); move(li, -1); }
+        if (ev.key === 'ArrowDown') { ev.preventDefault(); move(li, 1); }
       } });
       const moves = el('div', { class: 'moves' },
         el('button', { type: 'button', class: 'up', text: T.move_up, 'aria-label': fmt(T.move_up_name, { label }), onclick: (ev) => move(li, -1, ev.currentTarget) }),

@@ -138,7 +138,7 @@ try {
       const before = await positions();
       // Drag the last clip (place 4, bottom right) onto place 1 (top left), then move the (new)
       // third one a place earlier by keyboard (Alt+ArrowUp), the first a place later
-      // (Alt+ArrowRight) and the fourth a place earlier (its button). Drags the clip at
+      // (Alt+ArrowDown) and the fourth a place earlier (its button). Drags the clip at
       // `position` to place 1 with the mouse, slowly (SortableJS animates every reorder for
       // 120 ms); a machine under load may need a second try.
       const dragToTop = async (position) => {
@@ -173,10 +173,10 @@ try {
       if (!moved.startsWith('Place 2: ') || status !== `Video ${moved.slice('Place 2: video '.length)} is now in place 2.`)
         fail(`after Alt+ArrowUp focus on '${moved}', status '${status}'`);
       await page.focus('ol.ranking li:nth-child(1)');
-      await page.keyboard.press('Alt+ArrowRight');
+      await page.keyboard.press('Alt+ArrowDown');
       order = await positions();
       const expect = [up[1], up[0], up[2], up[3]];
-      if (String(order) !== String(expect)) fail(`Alt+ArrowRight: ${up} -> ${order}, expected ${expect}`);
+      if (String(order) !== String(expect)) fail(`Alt+ArrowDown: ${up} -> ${order}, expected ${expect}`);
       // Place 4's Move earlier by Enter: the video to place 3, the focus still on that button.
       const right = order;
       await page.focus('ol.ranking li:nth-child(4) button.up');
