@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "base/iso_time.h"
 #include "study/runner_db.h"
 #include "study/store.h"
 
@@ -90,10 +91,8 @@ class Participants {
   std::vector<int> list_counts_;
 };
 
-// Milliseconds since the Unix epoch of an ISO 8601 UTC time as the runner writes it
-// (YYYY-MM-DDTHH:MM:SS[.mmm]Z); nullopt when it is not one.
-std::optional<std::int64_t> parseIsoMs(const std::string& t);
-// ISO 8601 UTC with milliseconds (formats.md section 14's timestamps).
-std::string isoMs(std::int64_t ms);
+// The runner's ISO 8601 times (base/iso_time.h).
+using base::isoMs;
+using base::parseIsoMs;
 
 }  // namespace gesturelab::study

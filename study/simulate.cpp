@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "base/iso_time.h"
 #include "study/error.h"
 #include "study/runner_db.h"
 #include "study/server.h"
@@ -107,17 +108,6 @@ constexpr std::int64_t kInstructionsMs = 60000, kTrialLoadMs = 1500;
 constexpr std::uint64_t kAnswerStream = 0x616e7377657273ULL;
 // What the simulated sessions send as STUDY_ID (PROLIFIC_PID is participants.external_id).
 constexpr const char* kSimulatedStudyId = "simulate";
-
-std::string timestamp(std::int64_t epoch_ms) {
-  const time_t s = static_cast<time_t>(epoch_ms / 1000);
-  struct tm t {};
-  gmtime_r(&s, &t);
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", t.tm_year + 1900,
-                t.tm_mon + 1, t.tm_mday, t.tm_hour, t.tm_min, t.tm_sec,
-                static_cast<int>(epoch_ms % 1000));
-  return buf;
-}
 
 std::string str(std::string_view v) { return std::string(v); }
 std::string opposite(const std::string& direction) {
@@ -331,13 +321,13 @@ SimulationSummary simulate(const std::string& db_path, const SimulatedStudy& stu
         const int list = leastFilledList(slots.held(start_ms));
         const std::vector<PlannedTrial> plan = planTrials(design, list, seed);
         store.addParticipant({id, std::string(external), static_cast<std::int64_t>(seed),
-                              timestamp(start_ms), std::nullopt});
+                              base::isoMs(start_ms), std::nullopt});
         for (std::size_t k = 0; k < plan.size(); ++k)
           store.addTrial({id, static_cast<std::int64_t>(k), plan[k].kind, plan[k].stimulus_ids,
                           plan[k].correct_dimension, plan[k].correct_direction, plan[k].intent});
         sessions.push_back({sha256Hex(std::string("simulated session ") + id), id, list,
                             std::string(external), std::string(kSimulatedStudyId), std::nullopt,
-                            timestamp(start_ms)});
+                            base::isoMs(start_ms)});
         // An incomplete participant answers the first `answered` trials only (at least one).
         std::size_t answered = plan.size();
         if (rng.chance(observer.incomplete) && plan.size() > 1)
@@ -352,7 +342,7 @@ SimulationSummary simulate(const std::string& db_path, const SimulatedStudy& stu
           ResponseRow r = answer(plan[k], static_cast<std::int64_t>(k), study.set, observer, rng);
           r.participant_id = id;
           now_ms += *r.rt_ms;
-          r.answered_at = timestamp(now_ms);
+          r.answered_at = base::isoMs(now_ms);
           store.addResponse(r);
           session.answers_ms.push_back(now_ms);
           // The server ends the session when the failed checks reach the definition's limit.
@@ -367,7 +357,7 @@ SimulationSummary simulate(const std::string& db_path, const SimulatedStudy& stu
         }
         if (!session.ended_ms && k == plan.size()) {
           session.completed_ms = session.answers_ms.empty() ? start_ms : session.answers_ms.back();
-          store.setCompleted(id, timestamp(*session.completed_ms));
+          store.setCompleted(id, base::isoMs(*session.completed_ms));
           ++summary.completed;
         }
         summary.attention_ended += session.ended_ms ? 1 : 0;

@@ -8,7 +8,8 @@ function(gesturelab_test_data target)
                              GESTURELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
 
-add_executable(base_tests base/file_io_test.cpp base/html_test.cpp base/sqlite_file_test.cpp)
+add_executable(base_tests base/file_io_test.cpp base/html_test.cpp base/iso_time_test.cpp
+                          base/sqlite_file_test.cpp)
 target_link_libraries(base_tests PRIVATE gesturelab::base GTest::gtest_main gesturelab::options)
 gtest_discover_tests(base_tests PROPERTIES LABELS base DISCOVERY_TIMEOUT 60)
 

@@ -61,14 +61,6 @@ EventRow event(const std::string& id, std::int64_t idx, std::int64_t pos, const 
 
 constexpr std::int64_t kT0 = 1767225600000;  // 2026-01-01T00:00:00.000Z
 
-TEST(ParticipantsTest, IsoTimesRoundTripWithMilliseconds) {
-  EXPECT_EQ(isoMs(kT0 + 1234), "2026-01-01T00:00:01.234Z");
-  EXPECT_EQ(parseIsoMs("2026-01-01T00:00:01.234Z"), kT0 + 1234);
-  EXPECT_EQ(parseIsoMs("2026-01-01T00:00:01Z"), kT0 + 1000);  // schema-1 times have no ms
-  EXPECT_EQ(parseIsoMs("2026-01-01T00:00:01.5Z"), kT0 + 1500);
-  EXPECT_EQ(parseIsoMs("yesterday"), std::nullopt);
-}
-
 TEST(ParticipantsTest, AParticipantWithoutASessionRowIsLeftOut) {
   RecoveryRows rows;
   rows.participants = {participant("a"), participant("orphan")};
