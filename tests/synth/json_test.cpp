@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 
 #include "synth/export.h"
@@ -93,6 +94,142 @@ TEST(AnimationJson, BlinkIsOptionalAndChecked) {
     EXPECT_EQ(e.location().file, "bad.json");
     EXPECT_NE(e.message().find("frames[3].blink"), std::string::npos) << e.what();
   }
+}
+
+// Every field the reader needs: without it, an error naming the file and the field, never a
+// default. The geometry GestureLab has always written (the solar plexus, each frame's root,
+// shoulders and finger curls, the skeleton's end sites, every joint of a frame's rotations) is
+// needed too: read as zeros it would silently move the features and the comparison.
+TEST(AnimationJson, EveryRequiredFieldMissingIsAnErrorNamingIt) {
+  const nlohmann::json full = animationToJson(sample());
+  ASSERT_GT(full.at("frames").size(), 3u);
+  ASSERT_FALSE(full.at("gestures").empty());
+  ASSERT_FALSE(full.at("skeleton").empty());
+  struct Case {
+    std::string field;                         // as the message names it
+    std::function<void(nlohmann::json&)> cut;  // removes it
+  };
+  const auto erase = [](const std::string& key) {
+    return [key](nlohmann::json& j) { j.erase(key); };
+  };
+  const auto eraseIn = [](std::function<nlohmann::json&(nlohmann::json&)> at,
+                          const std::string& key) {
+    return [at, key](nlohmann::json& j) { at(j).erase(key); };
+  };
+  const auto frame3 = [](nlohmann::json& j) -> nlohmann::json& { return j["frames"][3]; };
+  const auto word2 = [](nlohmann::json& j) -> nlohmann::json& { return j["speech"]["words"][2]; };
+  const auto gesture0 = [](nlohmann::json& j) -> nlohmann::json& { return j["gestures"][0]; };
+  const std::vector<Case> cases = {
+      {"fps", erase("fps")},
+      {"duration", erase("duration")},
+      {"expressivity", erase("expressivity")},
+      {"expressivity.pwr",
+       eraseIn([](nlohmann::json& j) -> nlohmann::json& { return j["expressivity"]; }, "pwr")},
+      {"solar_plexus", erase("solar_plexus")},
+      {"speech", erase("speech")},
+      {"speech.words",
+       eraseIn([](nlohmann::json& j) -> nlohmann::json& { return j["speech"]; }, "words")},
+      {"speech.words[2].text", eraseIn(word2, "text")},
+      {"speech.words[2].start", eraseIn(word2, "start")},
+      {"speech.words[2].end", eraseIn(word2, "end")},
+      {"gestures", erase("gestures")},
+      {"gestures[0].id", eraseIn(gesture0, "id")},
+      {"gestures[0].hands", eraseIn(gesture0, "hands")},
+      {"gestures[0].phases", eraseIn(gesture0, "phases")},
+      {"gestures[0].phases[1].type",
+       eraseIn([](nlohmann::json& j) -> nlohmann::json& { return j["gestures"][0]["phases"][1]; },
+               "type")},
+      {"gestures[0].stroke_ends", eraseIn(gesture0, "stroke_ends")},
+      {"gestures[0].retracts", eraseIn(gesture0, "retracts")},
+      {"skeleton[4].name",
+       eraseIn([](nlohmann::json& j) -> nlohmann::json& { return j["skeleton"][4]; }, "name")},
+      {"skeleton[4].offset",
+       eraseIn([](nlohmann::json& j) -> nlohmann::json& { return j["skeleton"][4]; }, "offset")},
+      {"skeleton[4].end_site",
+       eraseIn([](nlohmann::json& j) -> nlohmann::json& { return j["skeleton"][4]; }, "end_site")},
+      {"frames", erase("frames")},
+      {"frames[3].t", eraseIn(frame3, "t")},
+      {"frames[3].root", eraseIn(frame3, "root")},
+      {"frames[3].wrist_l", eraseIn(frame3, "wrist_l")},
+      {"frames[3].elbow_r", eraseIn(frame3, "elbow_r")},
+      {"frames[3].shoulder_r", eraseIn(frame3, "shoulder_r")},
+      {"frames[3].shoulder_l", eraseIn(frame3, "shoulder_l")},
+      {"frames[3].hand_closure_l", eraseIn(frame3, "hand_closure_l")},
+      {"frames[3].finger_curl_r", eraseIn(frame3, "finger_curl_r")},
+      {"frames[3].finger_curl_l", eraseIn(frame3, "finger_curl_l")},
+      {"frames[3].joints.r_elbow",
+       eraseIn([](nlohmann::json& j) -> nlohmann::json& { return j["frames"][3]["joints"]; },
+               "r_elbow")},
+  };
+  for (const Case& c : cases) {
+    nlohmann::json j = full;
+    c.cut(j);
+    const SynthError e = testing::expectSynthError([&] { animationFromJson(j, "bad.json"); },
+                                                   "animation JSON without " + c.field);
+    EXPECT_EQ(e.location().file, "bad.json") << c.field;
+    EXPECT_NE(e.message().find("missing required field " + c.field), std::string::npos)
+        << c.field << ": " << e.what();
+  }
+}
+
+// A field of the wrong type names the field and what it should be.
+TEST(AnimationJson, AWrongTypeNamesTheField) {
+  const nlohmann::json full = animationToJson(sample());
+  struct Case {
+    std::string field, expected;
+    std::function<void(nlohmann::json&)> spoil;
+  };
+  const std::vector<Case> cases = {
+      {"fps", "an integer", [](nlohmann::json& j) { j["fps"] = 25.5; }},
+      {"duration", "a number", [](nlohmann::json& j) { j["duration"] = "long"; }},
+      {"solar_plexus", "an [x, y, z] array of numbers",
+       [](nlohmann::json& j) {
+         j["solar_plexus"] = nlohmann::json::array({0.0, 1.2});
+       }},
+      {"frames[3].shoulder_l", "an [x, y, z] array of numbers",
+       [](nlohmann::json& j) {
+         j["frames"][3]["shoulder_l"] = nlohmann::json::array({0, "a", 1});
+       }},
+      {"gestures[0].retracts", "true or false",
+       [](nlohmann::json& j) { j["gestures"][0]["retracts"] = 1; }},
+      {"speech.words", "an array", [](nlohmann::json& j) { j["speech"]["words"] = 3; }},
+      {"frames[3]", "an object", [](nlohmann::json& j) { j["frames"][3] = 7; }},
+  };
+  for (const Case& c : cases) {
+    nlohmann::json j = full;
+    c.spoil(j);
+    const SynthError e = testing::expectSynthError([&] { animationFromJson(j, "bad.json"); },
+                                                   "animation JSON with a bad " + c.field);
+    EXPECT_EQ(e.location().file, "bad.json") << c.field;
+    EXPECT_NE(e.message().find(c.field + " must be " + c.expected), std::string::npos)
+        << c.field << ": " << e.what();
+  }
+}
+
+// What formats.md documents as optional reads without it, with the documented default.
+TEST(AnimationJson, OptionalFieldsKeepTheirDefaults) {
+  nlohmann::json j = animationToJson(sample());
+  for (const char* key : {"utterance", "model"}) j.erase(key);
+  for (auto& w : j["speech"]["words"]) {
+    w.erase("stress");
+    w.erase("accent");
+  }
+  for (auto& g : j["gestures"])
+    for (const char* key :
+         {"prototype", "tag_intensity", "affiliate_word", "retract_hands", "retract_fractions"})
+      g.erase(key);
+  for (auto& f : j["frames"]) f.erase("blink");
+  const Animation a = animationFromJson(j, "old.json");
+  EXPECT_EQ(a.utterance, "");
+  EXPECT_EQ(a.model, Model::GestureLab);
+  EXPECT_EQ(a.speech.words[2].stress_time, a.speech.words[2].start);
+  EXPECT_EQ(a.gestures[0].tag_intensity, 0.5);
+  EXPECT_EQ(a.gestures[0].affiliate_word, -1);
+  // Without a skeleton there are no joint rotations to read.
+  j.erase("skeleton");
+  const Animation bare = animationFromJson(j, "old.json");
+  EXPECT_TRUE(bare.skeleton.joints.empty());
+  EXPECT_TRUE(bare.frames[0].euler.empty());
 }
 
 TEST(AnimationJson, ErrorsNameTheFileAndChangeNothing) {
