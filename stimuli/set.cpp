@@ -181,10 +181,6 @@ class Reader {
   }
 
   void attributes(pugi::xml_node n, std::initializer_list<std::string_view> allowed) {
-    located([&] {
-      doc_->checkDuplicateAttributes(n);
-      return 0;
-    });
     for (pugi::xml_attribute a : n.attributes()) {
       if (std::find(allowed.begin(), allowed.end(), std::string_view(a.name())) == allowed.end()) {
         std::string list;
@@ -266,10 +262,6 @@ class Reader {
   // Dimension attributes (oac="..", ...) of an element that may also have `extra` attributes.
   PartialExpressivity values(pugi::xml_node n, std::initializer_list<std::string_view> extra) {
     PartialExpressivity out;
-    located([&] {
-      doc_->checkDuplicateAttributes(n);
-      return 0;
-    });
     for (pugi::xml_attribute a : n.attributes()) {
       const std::string name = a.name();
       if (std::find(extra.begin(), extra.end(), name) != extra.end()) continue;

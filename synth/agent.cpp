@@ -140,7 +140,6 @@ class AgentReader {
   AgentProfile read() {
     const pugi::xml_node root = xml_.root("agent");
     AgentProfile profile;
-    xml_.checkDuplicateAttributes(root);
     for (pugi::xml_attribute attr : root.attributes()) {
       const std::string_view attr_name = attr.name();
       if (attr_name == "name") {
@@ -195,7 +194,6 @@ class AgentReader {
                          "unexpected text inside <" + element + ">, which takes attributes only");
       }
     }
-    xml_.checkDuplicateAttributes(el);
     for (pugi::xml_attribute attr : el.attributes()) {
       const std::string name = attr.name();
       const Field* field = nullptr;

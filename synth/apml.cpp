@@ -101,7 +101,6 @@ class ApmlReader {
 
   void visit(pugi::xml_node el, int depth, bool is_root) {
     const std::string name = el.name();
-    xml_.checkDuplicateAttributes(el);
     if (name == "apml") {
       // The optional wrapper: not a communicative function, so it is no tag and adds no depth.
       if (!is_root) throw SynthError(xml_.locOf(el), "<apml> may only be the root element");

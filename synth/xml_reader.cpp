@@ -74,7 +74,10 @@ XmlDocument::XmlDocument(std::string_view text, const std::string& file,
     : text_(text), buffer_(text), positions_(text_, file) {
   const pugi::xml_parse_result result = doc_.load_buffer_inplace(
       buffer_.data(), buffer_.size(), pugi::parse_default, pugi::encoding_utf8);
-  if (result) return;
+  if (result) {
+    checkDuplicateAttributes();
+    return;
+  }
   const auto offset = static_cast<std::size_t>(result.offset);
   if (result.status == pugi::status_no_document_element && !empty_message.empty()) {
     throw SynthError(positions_.at(offset), std::string(empty_message));
@@ -114,13 +117,26 @@ SourceLocation XmlDocument::locOf(pugi::xml_attribute attr) const {
   return positions_.at(offsetOf(attr.name()));
 }
 
-void XmlDocument::checkDuplicateAttributes(pugi::xml_node element) const {
-  std::set<std::string_view> seen;
-  for (pugi::xml_attribute attr : element.attributes()) {
-    if (!seen.insert(attr.name()).second) {
-      throw SynthError(locOf(attr), "duplicate attribute '" + std::string(attr.name()) + "' on <" +
-                                        element.name() + ">");
+void XmlDocument::checkDuplicateAttributes() const {
+  // The first element at or after `n` among its siblings.
+  const auto element_from = [](pugi::xml_node n) {
+    while (n && n.type() != pugi::node_element) n = n.next_sibling();
+    return n;
+  };
+  // Every element in document order, without recursion (a document may nest deeply).
+  pugi::xml_node element = doc_.document_element();
+  while (element) {
+    std::set<std::string_view> seen;
+    for (pugi::xml_attribute attr : element.attributes()) {
+      if (!seen.insert(attr.name()).second) {
+        throw SynthError(locOf(attr), "duplicate attribute '" + std::string(attr.name()) +
+                                          "' on <" + element.name() + ">");
+      }
     }
+    pugi::xml_node next = element_from(element.first_child());
+    for (pugi::xml_node up = element; !next && up.type() == pugi::node_element; up = up.parent())
+      next = element_from(up.next_sibling());
+    element = next;
   }
 }
 

@@ -56,7 +56,9 @@ class XmlDocument {
   // Parses `text`; `file` is used in error locations only. Throws SynthError at pugixml's error
   // offset: "malformed XML: <pugixml's description>", with a hint when the text ends before an
   // element is closed. A document without any element is malformed too, unless `empty_message`
-  // is given: then that is the message.
+  // is given: then that is the message. pugixml accepts an attribute written twice on one
+  // element, XML does not: on any element of the document that throws
+  // "duplicate attribute '<name>' on <element>" at the second one.
   XmlDocument(std::string_view text, const std::string& file, std::string_view empty_message = {});
   XmlDocument(const XmlDocument&) = delete;
   XmlDocument& operator=(const XmlDocument&) = delete;
@@ -72,10 +74,6 @@ class XmlDocument {
   SourceLocation locOf(pugi::xml_node node) const;
   // The first character of the attribute's name.
   SourceLocation locOf(pugi::xml_attribute attr) const;
-
-  // pugixml accepts an attribute written twice on one element; XML does not. Throws
-  // "duplicate attribute '<name>' on <element>" at the second one.
-  void checkDuplicateAttributes(pugi::xml_node element) const;
 
   // Calls visit(child) for each element child of `parent`, in document order, for elements that
   // hold only elements: comments and processing instructions are skipped, and text other than
@@ -98,6 +96,10 @@ class XmlDocument {
   SourceLocation at(std::size_t offset) const { return positions_.at(offset); }
 
  private:
+  // Throws at the first attribute, in document order, that repeats the name of an earlier one on
+  // the same element.
+  void checkDuplicateAttributes() const;
+
   std::string text_;    // the original text; positions_ and text() refer to it
   std::string buffer_;  // a copy parsed in place; pugixml's names and values point into it
   TextPositions positions_;

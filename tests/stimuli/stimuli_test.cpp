@@ -353,6 +353,56 @@ TEST(SetFormat, BadFilesNameTheirLine) {
   }
 }
 
+// An attribute written twice on one element (pugixml keeps both; XML forbids it) is an error
+// naming the file, the line of the second one and the attribute, on every element of the format.
+TEST(SetFormat, AnAttributeWrittenTwiceIsAnError) {
+  const struct {
+    std::string text, attribute, element;
+    int line;
+  } cases[] = {
+      {"<stimulus-set name=\"t\"\n              name=\"u\">\n"
+       "  <utterance file=\"data:utterances/fig2.apml\"/>\n" +
+           kSingle + "</stimulus-set>\n",
+       "name", "stimulus-set", 2},
+      {"<stimulus-set name=\"t\">\n  <utterance file=\"data:utterances/fig2.apml\"\n"
+       "             file=\"data:utterances/fig3.apml\"/>\n" +
+           kSingle + "</stimulus-set>\n",
+       "file", "utterance", 3},
+      {setText("  <video width=\"320\" width=\"640\"/>\n" + kSingle), "width", "video", 4},
+      {setText("  <neutral spc=\"0\" spc=\"0.5\"/>\n" + kSingle), "spc", "neutral", 4},
+      {setText("  <single-parameter>\n    <dimension name=\"spc\" increase=\"1\" "
+               "increase=\"0.5\"/>\n  </single-parameter>\n"),
+       "increase", "dimension", 5},
+      {setText("  <single-parameter layout=\"sequential\" layout=\"side-by-side\">\n"
+               "    <dimension name=\"spc\" increase=\"1\"/>\n  </single-parameter>\n"),
+       "layout", "single-parameter", 4},
+      {setText("  <combined>\n    <intent name=\"abrupt\" name=\"vigorous\">"
+               "<inconsistent tmp=\"-1\"/></intent>\n  </combined>\n"),
+       "name", "intent", 5},
+      {setText("  <combined>\n    <intent name=\"abrupt\"><inconsistent tmp=\"-1\" "
+               "tmp=\"1\"/></intent>\n  </combined>\n"),
+       "tmp", "inconsistent", 5},
+      {setText("  <combined>\n    <intent name=\"abrupt\"><inconsistent tmp=\"-1\"/></intent>\n"
+               "    <orders>\n      <order positions=\"1 2 3 4\" positions=\"2 1 4 3\"/>\n"
+               "      <order positions=\"2 1 4 3\"/>\n      <order positions=\"3 4 1 2\"/>\n"
+               "      <order positions=\"4 3 2 1\"/>\n    </orders>\n  </combined>\n"),
+       "positions", "order", 7},
+  };
+  for (const auto& c : cases) {
+    try {
+      parseStimulusSet(c.text, "bad.xml");
+      ADD_FAILURE() << c.attribute << " twice on <" << c.element << ">: no error";
+    } catch (const StimuliError& e) {
+      EXPECT_EQ(e.subject(), "bad.xml") << c.text;
+      EXPECT_EQ(e.line(), c.line) << c.text << e.what();
+      EXPECT_NE(
+          e.message().find("duplicate attribute '" + c.attribute + "' on <" + c.element + ">"),
+          std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 // Errors found when the named files are read or the settings resolved: still file:line.
 TEST(SetFormat, MissingFilesAndUnknownIntentsNameTheirLine) {
   testing::TempDir dir("gesturelab_stimuli");

@@ -264,6 +264,35 @@ TEST_F(PresetFile, ErrorsNameFileAndLine) {
   }
 }
 
+// An attribute written twice on one element (pugixml keeps both; XML forbids it) is an error at
+// the second one, naming it, on every element of the file.
+TEST_F(PresetFile, AnAttributeWrittenTwiceIsAnError) {
+  const struct {
+    std::string text, attribute, element;
+    int line, column;
+  } cases[] = {
+      {"<presets>\n  <preset name=\"a\" name=\"b\"><tmp>1</tmp></preset>\n</presets>", "name",
+       "preset", 2, 20},
+      {"<presets>\n  <preset name=\"a\" description=\"x\"\n          description=\"y\"/>\n"
+       "</presets>",
+       "description", "preset", 3, 11},
+      {"<presets>\n  <preset name=\"a\">\n    <tmp x=\"1\" x=\"2\">1</tmp>\n  "
+       "</preset>\n</presets>",
+       "x", "tmp", 3, 16},
+      {"<presets version=\"1\" version=\"1\">\n  <preset name=\"a\"/>\n</presets>", "version",
+       "presets", 1, 22},
+  };
+  for (const auto& c : cases) {
+    const SynthError e = loadError(c.text);
+    EXPECT_EQ(e.location().file, path_) << c.text;
+    EXPECT_EQ(e.location().line, c.line) << c.text;
+    EXPECT_EQ(e.location().column, c.column) << c.text;
+    EXPECT_THAT(e.message(),
+                HasSubstr("duplicate attribute '" + c.attribute + "' on <" + c.element + ">"))
+        << c.text;
+  }
+}
+
 TEST(Presets, MissingFileNamesThePath) {
   const std::string path = "/nonexistent/presets.xml";
   const SynthError e = expectSynthError([&] { loadPresets(path); }, path);

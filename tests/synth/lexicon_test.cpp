@@ -371,6 +371,40 @@ TEST(Lexicon, RestPoseHangsByTheThighsWithinReach) {
   EXPECT_GT(p.arm.position->x, body.shoulder_half_width - 0.01);             // beside the body
 }
 
+// An attribute written twice on one element (pugixml keeps both; XML forbids it) is an error at
+// the second one, naming the file, its line and column, and the attribute.
+TEST(Lexicon, AnAttributeWrittenTwiceIsAnError) {
+  const struct {
+    std::string text, attribute, element;
+    int line, column;
+  } cases[] = {
+      {"<lexicon>\n  <rule element=\"emphasis\" element=\"rheme\" gesture=\"beat\"/>\n</lexicon>\n",
+       "element", "rule", 2, 28},
+      {"<lexicon>\n  <rule element=\"emphasis\" gesture=\"beat\"\n        gesture=\"wave\"/>\n"
+       "</lexicon>\n",
+       "gesture", "rule", 3, 9},
+      {"<lexicon>\n  <rule element=\"emphasis\" attr=\"x\" value=\"1\" value=\"2\" "
+       "gesture=\"beat\"/>\n</lexicon>\n",
+       "value", "rule", 2, 47},
+      {"<lexicon rest=\"rest\" rest=\"idle\">\n  <rule element=\"emphasis\" gesture=\"beat\"/>\n"
+       "</lexicon>\n",
+       "rest", "lexicon", 1, 22},
+  };
+  for (const auto& c : cases) {
+    ScratchDir d;
+    d.copyShipped("rest");
+    d.copyShipped("beat");
+    d.write("functions.xml", c.text);
+    const SynthError e = loadError(d.str());
+    EXPECT_EQ(e.location().file, d.file("functions.xml")) << c.text;
+    EXPECT_EQ(e.location().line, c.line) << c.text;
+    EXPECT_EQ(e.location().column, c.column) << c.text;
+    EXPECT_TRUE(
+        contains(e.message(), "duplicate attribute '" + c.attribute + "' on <" + c.element + ">"))
+        << e.what();
+  }
+}
+
 TEST(Lexicon, LoadErrors) {
   {  // missing functions.xml names the path
     ScratchDir d;
