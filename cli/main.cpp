@@ -163,6 +163,12 @@ int runRender(const RenderCommand& rc, const synth::DataDir& data) {
   render::validate(options.encode);
   if (rc.out.empty() && rc.raw.empty())
     throw render::RenderError("nothing to write: give --out FILE.mp4 or --raw FILE");
+  // The raw frames are written instead of the MP4 (render::ClipOptions::raw_path): with both,
+  // one of the two files asked for would silently not be written.
+  if (!rc.out.empty() && !rc.raw.empty())
+    throw render::RenderError("--raw",
+                              "writes the raw RGBA frames instead of the MP4: give --out "
+                              "FILE.mp4 or --raw FILE, not both");
   if (!rc.out.empty()) checkOutputPath(rc.out, {".mp4"});
   if (!rc.still.empty()) checkOutputPath(rc.still, {".png"});
   if (!rc.contact_sheet.empty()) checkOutputPath(rc.contact_sheet, {".png"});
@@ -340,7 +346,8 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--still", rc.still, "also write the frame at the first stroke end (PNG)");
   render_cmd->add_option("--contact-sheet", rc.contact_sheet,
                          "also write a contact sheet, one still per stroke end (PNG)");
-  render_cmd->add_option("--raw", rc.raw, "write raw RGBA frames here instead of encoding");
+  render_cmd->add_option(
+      "--raw", rc.raw, "write raw RGBA frames here instead of the MP4 (no audio; not with --out)");
   render_cmd->add_option("--samples", rc.samples, "multisample antialiasing samples (0, 2 or 4)")
       ->capture_default_str();
   render_cmd->add_flag("--flat", rc.flat, "flat-colour test rendering (no shading)");

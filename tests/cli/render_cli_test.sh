@@ -38,6 +38,30 @@ done
 if [[ -s "$T/osmesa.rgba" ]] && cmp -s "$T/osmesa.rgba" "$T/egl.rgba"; then ok; else bad "--gl osmesa and --gl egl frames differ"; fi
 rm -f "$T/osmesa.rgba" "$T/egl.rgba"
 
+# --raw writes the frames instead of the MP4 (--help, docs/formats.md "Raw RGBA"): with --out as
+# well, one of the two files asked for would not be written, so the pair is refused, in either
+# order, before anything is written.
+for order in "--raw $T/both.rgba --out $T/both.mp4" "--out $T/both.mp4 --raw $T/both.rgba"; do
+  rm -f "$T/both.rgba"
+  # shellcheck disable=SC2086
+  expect_error "--raw with --out ($order)" "--raw.*--out.*not both" "$T/both.mp4" \
+    render "$UTT" --flat --size 160x120 $order
+  [[ ! -e "$T/both.rgba" ]] && ok || bad "--raw with --out ($order) wrote the raw file"
+done
+# What --raw does combine with: a still and a contact sheet, from the same frames.
+if "$BIN" render "$UTT" --flat --size 160x120 --raw "$T/raw.rgba" --still "$T/raw.png" \
+     --contact-sheet "$T/raw-sheet.png" 2>"$T/stderr"; then
+  frames=$(( $(stat -c %s "$T/raw.rgba") / (160 * 120 * 4) ))
+  [[ $frames -gt 0 && $(( frames * 160 * 120 * 4 )) -eq $(stat -c %s "$T/raw.rgba") ]] && ok ||
+    bad "--raw with --still: $(stat -c %s "$T/raw.rgba") bytes is not whole 160x120 frames"
+  for f in raw.png raw-sheet.png; do
+    head -c 8 "$T/$f" | od -An -c | grep -q 'P   N   G' && ok || bad "--raw with --still: $f is not a PNG"
+  done
+else
+  bad "--raw with --still and --contact-sheet failed: $(cat "$T/stderr")"
+fi
+rm -f "$T/raw.rgba"
+
 printf '<performative type="announce">\n  <rheme> </rheme>\n</performative>\n' >"$T/empty.apml"
 expect_error "odd width" "width" "$T/out.mp4" render "$UTT" --size 641x480 --out "$T/out.mp4"
 expect_error "bad size syntax" "--size" "$T/out.mp4" render "$UTT" --size big --out "$T/out.mp4"
