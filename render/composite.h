@@ -32,6 +32,13 @@ enum class RankLayout {
 // Members are validated like clips (RenderError naming "member A", "member 3", ...), nothing is
 // written on error. options.still_path, if set, gets the composite frame at the first member's
 // first stroke end (stillFrameIndex).
+// Renderers: options.frame_renderer makes each member's (the stimulus builder passes decoded
+// clips, makeDecodedFrameRenderer, which need no GL). Left empty, each member is drawn by a body
+// renderer of its own (makeBodyFrameRenderer: its own GL context), made, used and destroyed on
+// this call's render thread; a tiled composite holds one per member at a time, a sequential one a
+// single one. Nothing of ours is shared between calls (Mesa shares its screen between contexts and
+// locks it), so several workers may render composites at once, each getting the frames a lone
+// call gets (tested, under ASan and TSan too).
 void renderPaired(const synth::Animation& a, const synth::Animation& b, PairLayout layout,
                   const ClipOptions& options, const std::string& out_path);
 void renderRanked(const std::array<const synth::Animation*, 4>& clips, RankLayout layout,

@@ -7,9 +7,13 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <thread>
 #include <vector>
 
+#include "synth/apml.h"
 #include "tests/render/media_support.h"
+#include "tests/synth/test_support.h"
+#include "tests/test_data.h"
 
 namespace gesturelab::render {
 namespace {
@@ -373,6 +377,64 @@ TEST(CompositeTest, AFailingMemberRendererLeavesNothing) {
   EXPECT_THROW(renderPaired(a, b, PairLayout::Sequential, o, dir.file("x.mp4")), RenderError);
   EXPECT_THROW(renderPaired(a, b, PairLayout::SideBySide, o, dir.file("x.mp4")), RenderError);
   EXPECT_TRUE(dir.entries().empty());
+}
+
+// --- the body renderer, from concurrent workers ---------------------------------------------
+
+// Without options.frame_renderer each member gets a body renderer (a GL context of its own) on
+// the calling worker's render thread: two workers rendering ranked composites at once (as the
+// stimulus builder's -j 2 would) each get the frames a lone render gets, byte for byte. Run under
+// ASan (./lab test) and TSan (the tsan preset) too.
+TEST(CompositeTest, RankedWithoutAFrameRendererRunsOnTwoConcurrentWorkers) {
+  const synth::Apml apml = synth::loadApml(test_data::dataDir().utterance("fig2"));
+  const synth::SpeechTiming speech = synth::synthesizeSpeech(apml.words);
+  const synth::Expressivity generic = synth::testing::defaultAgent().defaults;
+  synth::Expressivity wide = generic;
+  wide.spc = 1.0;
+  const synth::Animation neutral = synth::synthesize(apml, speech, synth::testing::builtinLexicon(),
+                                                     synth::testing::defaultAgent(), generic);
+  const synth::Animation expanded = synth::synthesize(
+      apml, speech, synth::testing::builtinLexicon(), synth::testing::defaultAgent(), wide);
+  const std::array<const synth::Animation*, 4> members = {&neutral, &expanded, &expanded, &neutral};
+  ClipOptions o;  // no frame_renderer: the body renderer
+  o.encode.width = 96;
+  o.encode.height = 72;
+  o.render.flat_colour = false;
+  const auto render = [&](RankLayout layout, const std::string& raw) {
+    ClipOptions with_raw = o;
+    with_raw.raw_path = raw;
+    renderRanked(members, layout, with_raw, "");
+  };
+  TempDir dir;
+  for (const RankLayout layout : {RankLayout::Grid, RankLayout::Sequential}) {
+    const std::string name = layout == RankLayout::Grid ? "grid" : "sequential";
+    render(layout, dir.file(name + "-alone.rgba"));  // the reference, one worker
+    std::array<std::string, 2> errors;
+    std::vector<std::thread> workers;
+    for (std::size_t w = 0; w < errors.size(); ++w) {
+      workers.emplace_back([&, w] {
+        try {
+          render(layout, dir.file(name + "-" + std::to_string(w) + ".rgba"));
+        } catch (const std::exception& e) {
+          errors[w] = e.what();
+        }
+      });
+    }
+    for (std::thread& t : workers) t.join();
+    const std::string alone = testing::fileText(dir.file(name + "-alone.rgba"));
+    const std::size_t cells = layout == RankLayout::Grid ? 4 : 1;
+    EXPECT_GE(alone.size(), neutral.frames.size() * cells * 96 * 72 * 4) << name;
+    std::size_t body = 0;  // pixels that are not the background: the mannequin was drawn
+    for (std::size_t i = 0; i < alone.size(); i += 4)
+      body += static_cast<std::uint8_t>(alone[i]) != kLitBackground[0] ||
+              static_cast<std::uint8_t>(alone[i + 1]) != kLitBackground[1];
+    EXPECT_GT(body, alone.size() / 4 / 50) << name;
+    for (std::size_t w = 0; w < errors.size(); ++w) {
+      EXPECT_EQ(errors[w], "") << name << " worker " << w;
+      EXPECT_TRUE(testing::fileText(dir.file(name + "-" + std::to_string(w) + ".rgba")) == alone)
+          << name << " worker " << w << ": not the frames of a lone render";
+    }
+  }
 }
 
 }  // namespace
