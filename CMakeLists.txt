@@ -8,6 +8,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(GESTURELAB_WERROR "Treat warnings as errors" OFF)
 option(GESTURELAB_SANITIZE "Build with ASan + UBSan" OFF)
+option(GESTURELAB_SANITIZE_THREAD "Build with ThreadSanitizer" OFF)
 option(GESTURELAB_BUILD_TESTS "Build the test suites" ON)
 
 # Warnings and sanitizers are attached to every project target through this interface target.
@@ -19,6 +20,13 @@ if(GESTURELAB_SANITIZE)
   target_compile_options(gesturelab_options INTERFACE -fsanitize=address,undefined
                          -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(gesturelab_options INTERFACE -fsanitize=address,undefined)
+endif()
+if(GESTURELAB_SANITIZE_THREAD)
+  if(GESTURELAB_SANITIZE)
+    message(FATAL_ERROR "GESTURELAB_SANITIZE_THREAD and GESTURELAB_SANITIZE exclude each other")
+  endif()
+  target_compile_options(gesturelab_options INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
+  target_link_options(gesturelab_options INTERFACE -fsanitize=thread)
 endif()
 
 # The built-in data (synth/data_dir.h has the layout): the installed directory's entries and

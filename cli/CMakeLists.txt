@@ -24,7 +24,7 @@ target_link_libraries(gesturelab PRIVATE gesturelab::cli gesturelab::synth gestu
 target_compile_definitions(gesturelab PRIVATE GESTURELAB_VERSION="${PROJECT_VERSION}")
 # jemalloc with transparent huge pages as the executable's allocator (cli/allocator.cpp says why);
 # not under the sanitizers, which bring their own.
-if(NOT GESTURELAB_SANITIZE)
+if(NOT GESTURELAB_SANITIZE AND NOT GESTURELAB_SANITIZE_THREAD)
   find_library(GESTURELAB_JEMALLOC NAMES jemalloc REQUIRED)
   target_sources(gesturelab PRIVATE allocator.cpp)
   target_link_libraries(gesturelab PRIVATE ${GESTURELAB_JEMALLOC})
