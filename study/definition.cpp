@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 #include <string_view>
+#include <vector>
 
 #include "study/error.h"
 
@@ -187,13 +188,15 @@ class Parser {
     return lineAt(at);
   }
   // pugixml keeps no offset for attributes: the line of the attribute's name in its element.
-  int line(pugi::xml_attribute a, pugi::xml_node owner) const {
+  // The line of attribute `a` of `owner`; `occurrence` 2: of its second writing.
+  int line(pugi::xml_attribute a, pugi::xml_node owner, int occurrence = 1) const {
     const int start = line(owner);
     if (owner.offset_debug() < 0) return start;
     const auto from = static_cast<std::size_t>(owner.offset_debug());
     const auto end = text_.find('>', from);
     const std::string name = std::string(a.name()) + "=";
-    const auto at = text_.find(name, from);
+    auto at = text_.find(name, from);
+    for (int k = 1; k < occurrence && at != std::string::npos; ++k) at = text_.find(name, at + 1);
     if (at == std::string::npos || at > end) return start;
     return lineAt(at);
   }
@@ -216,7 +219,16 @@ class Parser {
     return n;
   }
 
+  // Every element's attributes: each one known, and none written twice (XML forbids it, and
+  // pugixml would keep both and read the first).
   void attributes(pugi::xml_node n, std::initializer_list<std::string_view> allowed) {
+    std::vector<std::string_view> seen;
+    for (pugi::xml_attribute a : n.attributes()) {
+      if (std::find(seen.begin(), seen.end(), std::string_view(a.name())) != seen.end())
+        fail(line(a, n, 2), "duplicate attribute '" + std::string(a.name()) + "' on <" +
+                                std::string(n.name()) + ">");
+      seen.emplace_back(a.name());
+    }
     for (pugi::xml_attribute a : n.attributes())
       if (std::find(allowed.begin(), allowed.end(), std::string_view(a.name())) == allowed.end()) {
         std::string list;
