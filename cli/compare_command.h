@@ -16,6 +16,7 @@
 #include "synth/compare.h"
 #include "synth/data_dir.h"
 #include "synth/signature.h"
+#include "synth/synthesize.h"
 
 namespace gesturelab::cli {
 
@@ -83,12 +84,13 @@ struct CompareCommand {
   bool sweep = false, csv = false;
   bool signatures = false;  // --signatures: the cue signature matrix per utterance
   bool observer = false;    // --observer: the camera observer's view of every sweep pair
-  std::string size = "640x480";
+  std::string size = std::to_string(synth::CompareOptions{}.width) + "x" +
+                     std::to_string(synth::CompareOptions{}.height);
   double rest_threshold = synth::CompareOptions{}.rest_threshold;
   std::string lexicon, agent_file;
   std::string model;  // --model; empty: the agent profile's
-  int fps = 25;
-  std::uint64_t seed = 1;
+  int fps = synth::SynthesisOptions{}.fps;
+  std::uint64_t seed = synth::SynthesisOptions{}.seed;
 
   CLI::App* add(CLI::App& app);
   // Runs the command, printing to `out` only once every comparison is done; `data` finds the data

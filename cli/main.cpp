@@ -39,13 +39,18 @@ using namespace gesturelab;
 
 namespace {
 
+// The options' defaults are the library structs' own, written once there.
+const synth::SynthesisOptions kSynthesisDefaults{};
+const render::EncodeOptions kEncodeDefaults{};
+const render::RenderOptions kRenderDefaults{};
+
 struct SynthCommand {
   std::string utterance;
   std::vector<std::string> outputs;
   std::string wav;
   std::string lexicon;
-  int fps = 25;
-  std::uint64_t seed = 1;
+  int fps = kSynthesisDefaults.fps;
+  std::uint64_t seed = kSynthesisDefaults.seed;
   cli::ExpressivityOptions expr;
 };
 
@@ -132,11 +137,14 @@ void printSummary(const synth::Animation& a, const std::string& label) {
 
 struct RenderCommand {
   std::string utterance;
-  std::string out, raw, still, contact_sheet, size = "640x480", x264_preset = "veryfast";
+  std::string out, raw, still, contact_sheet;
+  std::string size =
+      std::to_string(kEncodeDefaults.width) + "x" + std::to_string(kEncodeDefaults.height);
+  std::string x264_preset = kEncodeDefaults.preset;
   std::string lexicon;
   std::string gl = "auto";  // render::parseGlBackend's names
-  int fps = 25, crf = 23, samples = 4;
-  std::uint64_t seed = 1;
+  int fps = kEncodeDefaults.fps, crf = kEncodeDefaults.crf, samples = kRenderDefaults.samples;
+  std::uint64_t seed = kSynthesisDefaults.seed;
   bool flat = false;
   cli::ExpressivityOptions expr;
 };
