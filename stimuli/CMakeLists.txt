@@ -4,7 +4,7 @@ find_package(OpenSSL REQUIRED)
 find_package(Threads REQUIRED)
 # gesturelab::stimuli_manifest — the manifest (manifest.h) and the layer's error type alone, for
 # the study runner, which reads built sets but never builds one (docs/design.md "Modules").
-add_library(gesturelab_stimuli_manifest error.cpp manifest.cpp)
+add_library(gesturelab_stimuli_manifest difference_json.cpp error.cpp manifest.cpp)
 add_library(gesturelab::stimuli_manifest ALIAS gesturelab_stimuli_manifest)
 target_include_directories(gesturelab_stimuli_manifest PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gesturelab_stimuli_manifest PUBLIC gesturelab::synth

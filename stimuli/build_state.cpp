@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/file_io.h"
+#include "stimuli/difference_json.h"
 
 namespace gesturelab::stimuli {
 
@@ -15,46 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
-
-Json differenceToJson(const Difference& d) {
-  Json j;
-  j["width"] = d.width;
-  j["height"] = d.height;
-  j["rest_threshold_m"] = d.rest_threshold_m;
-  j["frames_compared"] = d.frames_compared;
-  j["frames_total"] = d.frames_total;
-  for (const auto& [k, v] : {std::pair{"mean_px", d.mean_px},
-                             {"wrist_px", d.wrist_px},
-                             {"p95_px", d.p95_px},
-                             {"max_px", d.max_px},
-                             {"right_hand_px", d.right_hand_px},
-                             {"left_hand_px", d.left_hand_px},
-                             {"closure_diff", d.closure_diff}})
-    j[k] = v;
-  Json f = Json::array();
-  for (const auto& [name, v] : d.feature_deltas) f.push_back({name, v});
-  j["feature_deltas"] = f;
-  return j;
-}
-
-Difference differenceFromJson(const Json& j) {
-  Difference d;
-  d.width = j.at("width").get<int>();
-  d.height = j.at("height").get<int>();
-  d.rest_threshold_m = j.at("rest_threshold_m").get<double>();
-  d.frames_compared = j.at("frames_compared").get<int>();
-  d.frames_total = j.at("frames_total").get<int>();
-  d.mean_px = j.at("mean_px").get<double>();
-  d.wrist_px = j.at("wrist_px").get<double>();
-  d.p95_px = j.at("p95_px").get<double>();
-  d.max_px = j.at("max_px").get<double>();
-  d.right_hand_px = j.at("right_hand_px").get<double>();
-  d.left_hand_px = j.at("left_hand_px").get<double>();
-  d.closure_diff = j.at("closure_diff").get<double>();
-  for (const Json& e : j.at("feature_deltas"))
-    d.feature_deltas.emplace_back(e.at(0).get<std::string>(), e.at(1).get<double>());
-  return d;
-}
 
 }  // namespace
 

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/file_io.h"
+#include "stimuli/difference_json.h"
 #include "stimuli/error.h"
 #include "synth/error.h"
 
@@ -13,26 +14,6 @@ namespace {
 using Json = nlohmann::ordered_json;
 
 Json optional(const std::optional<std::string>& s) { return s ? Json(*s) : Json(nullptr); }
-
-Json differenceJson(const Difference& d) {
-  Json j;
-  j["width"] = d.width;
-  j["height"] = d.height;
-  j["rest_threshold_m"] = d.rest_threshold_m;
-  j["frames_compared"] = d.frames_compared;
-  j["frames_total"] = d.frames_total;
-  j["mean_px"] = d.mean_px;
-  j["wrist_px"] = d.wrist_px;
-  j["p95_px"] = d.p95_px;
-  j["max_px"] = d.max_px;
-  j["right_hand_px"] = d.right_hand_px;
-  j["left_hand_px"] = d.left_hand_px;
-  j["closure_diff"] = d.closure_diff;
-  Json f = Json::object();
-  for (const auto& [name, delta] : d.feature_deltas) f[name] = delta;
-  j["feature_deltas"] = f;
-  return j;
-}
 
 // Field access with errors naming the manifest and the field.
 class Fields {
@@ -184,7 +165,7 @@ std::string manifestJson(const Manifest& m) {
     j["members"] = p.members;
     j["composite"] = optional(p.composite);
     j["member_hashes"] = p.member_hashes;
-    j["difference"] = differenceJson(p.difference);
+    j["difference"] = differenceToJson(p.difference);
     j["perceptible"] = p.perceptible;
     pairs.push_back(j);
   }

@@ -8,6 +8,8 @@
 #include <map>
 #include <set>
 
+#include "stimuli/build_state.h"
+#include "stimuli/difference_json.h"
 #include "stimuli/error.h"
 #include "stimuli/sha256.h"
 #include "tests/stimuli/stimuli_fixture.h"
@@ -24,6 +26,60 @@ TEST(Sha256, KnownVectors) {
   std::ofstream(dir.file("f")) << "abc";
   EXPECT_EQ(sha256File(dir.file("f")), sha256Hex("abc"));
   EXPECT_THROW(sha256File(dir.file("missing")), StimuliError);
+}
+
+Difference sampleDifference() {
+  Difference d;
+  d.width = 320;
+  d.height = 240;
+  d.rest_threshold_m = 0.05;
+  d.frames_compared = 209;
+  d.frames_total = 250;
+  d.mean_px = 11.55;
+  d.wrist_px = 1.71;
+  d.p95_px = 33.2;
+  d.max_px = 41.5;
+  d.right_hand_px = 10.25;
+  d.left_hand_px = 12.75;
+  d.closure_diff = 0.125;
+  d.feature_deltas = {{"peak_acceleration_mps2", -1.885}, {"mean_hand_closure", 0.0}};
+  return d;
+}
+
+bool sameDifference(const Difference& a, const Difference& b) {
+  return a.width == b.width && a.height == b.height && a.rest_threshold_m == b.rest_threshold_m &&
+         a.frames_compared == b.frames_compared && a.frames_total == b.frames_total &&
+         a.mean_px == b.mean_px && a.wrist_px == b.wrist_px && a.p95_px == b.p95_px &&
+         a.max_px == b.max_px && a.right_hand_px == b.right_hand_px &&
+         a.left_hand_px == b.left_hand_px && a.closure_diff == b.closure_diff &&
+         a.feature_deltas == b.feature_deltas;
+}
+
+// One JSON form for a difference: the state file records it as the manifest's pairs carry it,
+// both read back to the same values, and a state file of the earlier form (feature deltas as
+// [name, delta] pairs) still reads.
+TEST(DifferenceJson, OneFormInTheManifestAndTheStateFile) {
+  const Difference d = sampleDifference();
+  const nlohmann::ordered_json j = differenceToJson(d);
+  EXPECT_TRUE(j.at("feature_deltas").is_object());
+  EXPECT_TRUE(sameDifference(differenceFromJson(j), d));
+
+  testing::TempDir dir("gesturelab_stimuli");
+  State s;
+  s.differences["a b"] = d;
+  const std::string text = stateJson(s);
+  EXPECT_EQ(nlohmann::ordered_json::parse(text).at("differences").at("a b"), j);
+  std::ofstream(dir.file("state.json")) << text;
+  EXPECT_TRUE(sameDifference(readState(dir.file("state.json")).differences.at("a b"), d));
+
+  nlohmann::ordered_json old = j;
+  old["feature_deltas"] = nlohmann::ordered_json::array(
+      {{"peak_acceleration_mps2", -1.885}, {"mean_hand_closure", 0.0}});
+  EXPECT_TRUE(sameDifference(differenceFromJson(old), d));
+  nlohmann::ordered_json old_state = nlohmann::ordered_json::parse(text);
+  old_state["differences"]["a b"] = old;
+  std::ofstream(dir.file("old.json")) << old_state.dump(1);
+  EXPECT_TRUE(sameDifference(readState(dir.file("old.json")).differences.at("a b"), d));
 }
 
 TEST(Manifest, RoundTripsByteForByte) {
