@@ -86,6 +86,11 @@ class Synthesizer {
   }
 
   synth::Model model() const { return agent_.model; }
+  // The agent's own value of a dimension (what "neutral" is).
+  double neutral(std::string_view dimension) const {
+    synth::Expressivity e = agent_.defaults;
+    return e[dimension];
+  }
 
  private:
   struct Utterance {
@@ -318,7 +323,7 @@ void printObserver(std::ostream& out, const std::vector<ObserverTable>& tables, 
         out << format(" %7.2f%s", (r.cues[c] - t.neutral[c]) / model.jnd[c],
                       c == r.dimension ? "*" : " ");
       out << "\n";
-      const bool up = r.value > (r.dimension == 0 ? 0.5 : 0.0);
+      const bool up = r.increase;
       pairs.push_back({t.neutral, r.cues, r.dimension, up});
       pairs.push_back({r.cues, t.neutral, r.dimension, !up});
     }
@@ -439,7 +444,7 @@ int CompareCommand::run(const std::function<synth::DataDir()>& data, std::ostrea
         const std::string_view dim = synth::Expressivity::kNames[d];
         for (double v : sweepValues(dim)) {
           const std::string setting = std::string(dim) + "=" + synth::formatNumber(v);
-          t.rows.push_back({static_cast<int>(d), v,
+          t.rows.push_back({static_cast<int>(d), v, v > synth.neutral(dim),
                             cues(synth.run(utt, parseSetting(setting, "--observer"), setting))});
         }
       }

@@ -68,6 +68,7 @@ struct ObserverTable {
   struct Row {
     int dimension = 0;  // index into study::kDimensions
     double value = 0;
+    bool increase = false;  // value is above the agent's own (neutral) value
     std::array<double, 6> cues{};
   };
   std::vector<Row> rows;
