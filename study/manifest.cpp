@@ -152,4 +152,18 @@ StimulusSet loadStimulusSet(const std::string& dir) {
   return set;
 }
 
+StimulusRow stimulusRow(const SetEntry& e) {
+  StimulusRow r;
+  r.id = e.id;
+  r.kind = e.composite ? "composite" : "clip";
+  r.utterance = e.utterance;
+  r.role = e.role;
+  r.dimension = e.dimension;
+  r.direction = e.direction;
+  r.intent = e.intent;
+  r.members = e.members;
+  r.model = e.model;
+  return r;
+}
+
 }  // namespace gesturelab::study

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "study/store.h"
+
 namespace gesturelab::study {
 
 // The manifest version the runner reads.
@@ -48,5 +50,9 @@ struct StimulusSet {
 // Reads DIR/manifest.json and checks every listed file. Throws StudyError naming the manifest
 // and the field (`clips[3].path`) or the file that is missing or outside the set.
 StimulusSet loadStimulusSet(const std::string& dir);
+
+// An entry as the study database's `stimuli` table records it (study/store.h), the server's and
+// the simulation's rows alike.
+StimulusRow stimulusRow(const SetEntry& e);
 
 }  // namespace gesturelab::study

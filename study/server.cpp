@@ -192,17 +192,7 @@ struct StudyServer::Impl {
           store->setStimulusModel(e.id, e.model);
           continue;
         }
-        StimulusRow r;
-        r.id = e.id;
-        r.kind = e.composite ? "composite" : "clip";
-        r.utterance = e.utterance;
-        r.role = e.role;
-        r.dimension = e.dimension;
-        r.direction = e.direction;
-        r.intent = e.intent;
-        r.members = e.members;
-        r.model = e.model;
-        store->addStimulus(r);
+        store->addStimulus(stimulusRow(e));
       }
     });
     // The participants' progress, rebuilt from the database.

@@ -236,21 +236,6 @@ class SlotCount {
   std::vector<Session> active_;
 };
 
-// Every entry of the set, as the server lists them.
-StimulusRow stimulusRow(const SetEntry& e) {
-  StimulusRow r;
-  r.id = e.id;
-  r.kind = e.composite ? "composite" : "clip";
-  r.utterance = e.utterance;
-  r.role = e.role;
-  r.dimension = e.dimension;
-  r.direction = e.direction;
-  r.intent = e.intent;
-  r.members = e.members;
-  r.model = e.model;
-  return r;
-}
-
 }  // namespace
 
 SimulatedStudy loadSimulatedStudy(const std::string& study_file, const std::string& stimuli_dir) {
